@@ -1,7 +1,7 @@
 """Finite-element road: cubic-Hermite beam on a Kelvin foundation (Eq. 17).
 
 An independent discretisation of the road beam for verifying the modal road
-of :mod:`galerkin.road_model_galerkin`; it shares no formula with it. The
+of :mod:`galerkin.road_models.sine`; it shares no formula with it. The
 beam equation is written **per unit length of beam** (Eq. 17 multiplied by
 the beam width ``b_B``)::
 
@@ -38,10 +38,18 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from galerkin.errors import ParameterError
-from galerkin.road_model import RoadModel
+from galerkin.road_models import RoadModel
 
 from .hermite_beam import HermiteBeamSpace, hermite_space
 from .mesh import patch_points, road_mesh_nodes
+
+DEFAULT_ELEMENTS = 112
+"""Default element count of the FE road, everywhere (``simulate``, ``stability``,
+the CLI). With the paper's data and the centre reading the mesh rule's meshes
+of 40-84 and 136-204 elements are unstable (``halfcar stability``; 64 grows at
++30 1/s). 112 elements has the widest margin of the stable window 88-132: its
+least-damped road mode gets -7.1 1/s from the tyre damper against the
+foundation's +24 1/s (128: -19.7)."""
 
 
 @dataclass(frozen=True)
@@ -75,6 +83,12 @@ class FemRoad(RoadModel):
         """
         return self.space.evaluation(y) @ np.asarray(coordinates)
 
+    def describe(self):
+        """The road's name, element count and element lengths (m)."""
+        d = self.description
+        return (f"{self.name} (FE road, {d['elements']} cubic-Hermite elements, element "
+                f"lengths {d['smallest_element']:g} to {d['largest_element']:g} m)")
+
 
 def beam_matrices(space, beam):
     """Mass, damping and stiffness of a beam on a Kelvin foundation, per unit length.
@@ -99,15 +113,15 @@ def beam_matrices(space, beam):
     return mass.tocsr(), damping.tocsr(), stiffness
 
 
-def fem_road(scenario, elements=112):
+def fem_road(scenario, elements=DEFAULT_ELEMENTS):
     """Build the finite-element road of ``scenario``.
 
     Parameters
     ----------
     scenario : Scenario
     elements : int
-        Number of beam elements, exactly (see :mod:`fem_reference.mesh` for
-        the node layout); at least 7 for two wheels, at most
+        Number of beam elements (default :data:`DEFAULT_ELEMENTS`), exactly
+        (see :mod:`fem_reference.mesh` for the node layout); at least 7 for two wheels, at most
         :data:`fem_reference.mesh.MAX_ELEMENTS`.
 
     Returns

@@ -19,11 +19,10 @@ import sys
 from . import __version__
 from .errors import ChatteringError, ParameterError
 from .integrators import METHODS
-from .road_model import TYRE_READINGS
-from .road_model_galerkin import BASES
+from .road_models import BASES, TYRE_READINGS, road_model_names, road_option_names
 from .road_profile import WHEELS
 from .scenario import SCENARIOS, named_scenario
-from .simulate import DEFAULT_ELEMENTS, UnstableDiscretisationError, simulate
+from .simulate import UnstableDiscretisationError, simulate
 from .stability import METHODS as STABILITY_METHODS
 
 
@@ -34,23 +33,28 @@ def _assignment(text):
     return name.strip(), value.strip()
 
 
-def _add_model_options(parser, road_choices=("galerkin", "fem"), road_default="galerkin"):
+ROAD_OPTIONS = ("modes", "basis", "elements")
+"""Road-model options that have their own command-line flags."""
+
+
+def _add_model_options(parser, road_choices=None, road_default="galerkin"):
+    road_choices = list(road_model_names()) if road_choices is None else list(road_choices)
     parser.add_argument("--scenario", default="paper", choices=sorted(SCENARIOS),
                         help="named scenario (default: paper, Sec. 4)")
     parser.add_argument("--set", dest="assignments", action="append", default=[],
                         type=_assignment, metavar="NAME=VALUE",
                         help="change a scenario parameter, e.g. vehicle.body_mass=2000 "
                              "or speed=5 (repeatable)")
-    parser.add_argument("--road", default=road_default, choices=list(road_choices),
-                        help=("road model; all: the Galerkin and the FE road"
+    parser.add_argument("--road", default=road_default, choices=road_choices,
+                        help=("road model; all: every registered road model"
                               if "all" in road_choices else "road model")
                         + f" (default: {road_default})")
-    parser.add_argument("--basis", default="odd", choices=BASES,
+    parser.add_argument("--basis", default=None, choices=BASES,
                         help="Galerkin basis: the paper's odd sine modes or the "
                              "complete sine basis (default: odd)")
-    parser.add_argument("--modes", type=int, default=5, help="Galerkin N (default 5)")
-    parser.add_argument("--elements", type=int, default=DEFAULT_ELEMENTS,
-                        help=f"FE road element count (default {DEFAULT_ELEMENTS})")
+    parser.add_argument("--modes", type=int, default=None, help="Galerkin N (default 5)")
+    parser.add_argument("--elements", type=int, default=None,
+                        help="FE road element count (default: the FE road's, 112)")
     parser.add_argument("--rigid-road", action="store_true",
                         help="rigid road, w = 0 (Sec. 2.5b)")
     parser.add_argument("--tyre-reading", default="centre", choices=TYRE_READINGS,
@@ -94,7 +98,7 @@ def build_parser():
     stab = commands.add_parser(
         "stability", help="eigenvalues of the coupled system in every contact state: the "
                           "largest real part, the worst mode, stable or not")
-    _add_model_options(stab, road_choices=("all", "galerkin", "fem"), road_default="all")
+    _add_model_options(stab, road_choices=("all",) + road_model_names(), road_default="all")
     stab.add_argument("--no-separation", action="store_true",
                       help="analyse only the state with both wheels in contact")
     stab.add_argument("--method", default="auto", choices=STABILITY_METHODS,
@@ -144,13 +148,33 @@ def scenario_from_arguments(arguments):
     return scenario.replace(**changes) if changes else scenario
 
 
+def road_options_from_arguments(arguments, road, strict=True):
+    """The road-model flags given on the command line that ``road`` accepts.
+
+    With ``strict`` a flag the road model does not accept is an error; without
+    (several road models analysed at once, ``stability --road all``) it is
+    passed to those that take it.
+    """
+    given = {name: getattr(arguments, name) for name in ROAD_OPTIONS
+             if getattr(arguments, name) is not None}
+    accepted = road_option_names(road)
+    if strict:
+        for name in given:
+            if name not in accepted:
+                raise ParameterError(f"--{name}", given[name],
+                                     f"a road model that takes it (road {road!r} takes "
+                                     + (", ".join(f"--{a}" for a in sorted(accepted)) or "none")
+                                     + ")")
+    return {name: value for name, value in given.items() if name in accepted}
+
+
 def _simulate(arguments):
     scenario = scenario_from_arguments(arguments)
-    options = dict(road="rigid" if arguments.rigid_road else arguments.road,
-                   modes=arguments.modes, basis=arguments.basis,
-                   elements=arguments.elements, integrator=arguments.integrator,
+    road = "rigid" if arguments.rigid_road else arguments.road
+    options = dict(road=road, integrator=arguments.integrator,
                    progress=not arguments.quiet, tyre_reading=arguments.tyre_reading,
-                   allow_unstable=arguments.allow_unstable)
+                   allow_unstable=arguments.allow_unstable,
+                   **road_options_from_arguments(arguments, road))
     if arguments.spectral_radius is not None:
         options["spectral_radius"] = arguments.spectral_radius
     result = simulate(scenario, separation=not arguments.no_separation, **options)
@@ -184,12 +208,18 @@ def _stability(arguments):
     if arguments.rigid_road:
         roads = ["rigid"]
     elif arguments.road == "all":
-        roads = ["galerkin", "fem"]
+        roads = list(road_model_names())
     else:
         roads = [arguments.road]
-    reports = [stability(scenario, road=road, modes=arguments.modes, basis=arguments.basis,
-                         elements=arguments.elements, separation=not arguments.no_separation,
-                         tyre_reading=arguments.tyre_reading, method=arguments.method)
+    for name in ROAD_OPTIONS:
+        value = getattr(arguments, name)
+        if value is not None and not any(name in road_option_names(road) for road in roads):
+            raise ParameterError(f"--{name}", value, "a road model that takes it: "
+                                 + ", ".join(r for r in road_model_names()
+                                             if name in road_option_names(r)))
+    reports = [stability(scenario, road=road, separation=not arguments.no_separation,
+                         tyre_reading=arguments.tyre_reading, method=arguments.method,
+                         **road_options_from_arguments(arguments, road, strict=False))
                for road in roads]
     stable = all(report.stable for report in reports)
     if arguments.json:

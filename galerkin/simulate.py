@@ -9,58 +9,43 @@ an unstable one raises :class:`UnstableDiscretisationError` unless
 from __future__ import annotations
 
 import dataclasses
+import inspect
 
 from threadpoolctl import threadpool_limits
 
 from .errors import ParameterError
 from .integrators import METHODS, Recorder, separation_intervals
 from .result import SimulationResult
-from .road_model_galerkin import galerkin_road, mode_numbers
-from .road_model_rigid import rigid_road
+from .road_models import build_road, road_option_names
 from .scenario import Scenario, paper_scenario
 from .stability import (UnstableDiscretisationError, UnstableDiscretisationWarning,
                         check_discretisation)
 from .static import static_state
 from .system import CoupledSystem
 
-DEFAULT_ELEMENTS = 112
-"""Default FE element count. With the paper's data and centre reading the mesh
-rule's meshes of 40-84 and 136-204 elements are unstable (``halfcar
-stability``; the former default, 64, grows at +30 1/s). 112 elements has the
-widest margin of the stable window 88-132: its least-damped road mode gets
--7.1 1/s from the tyre damper against the foundation's +24 1/s (128: -19.7)."""
 
+def split_options(road, options):
+    """Split keyword options into the road model's and the integrator's.
 
-def _fem_road(scenario, elements):
-    try:
-        from fem_reference.road_model_fem import fem_road
-    except ImportError as error:  # pragma: no cover - installed with the package
-        raise ParameterError("road", "fem", f"available once fem_reference imports ({error})")
-    return fem_road(scenario, elements=elements)
+    An option goes to the road model when its builder accepts it
+    (:func:`~galerkin.road_models.road_option_names`); every other option
+    goes to the integrator, which rejects what it does not know.
 
-
-ROAD_MODELS = {
-    "galerkin": lambda scenario, modes, basis, elements: galerkin_road(scenario, modes, basis),
-    "fem": lambda scenario, modes, basis, elements: _fem_road(scenario, elements),
-    "rigid": lambda scenario, modes, basis, elements: rigid_road(scenario),
-}
-"""Road models by name: the modal Galerkin road, the FE road, the rigid road."""
-
-
-def build_road(scenario, road="galerkin", modes=5, basis="odd", elements=DEFAULT_ELEMENTS):
-    """Discretise the road of ``scenario`` with the named road model.
-
-    ``modes`` and ``basis`` are checked whatever the road model, so a typo
-    never passes silently.
+    >>> split_options("galerkin", {"modes": 40, "substeps": 2})
+    ({'modes': 40}, {'substeps': 2})
     """
-    if road not in ROAD_MODELS:
-        raise ParameterError("road", road, "one of " + ", ".join(ROAD_MODELS))
-    mode_numbers(modes, basis)
-    return ROAD_MODELS[road](scenario, modes, basis, elements)
+    accepted = road_option_names(road)
+    road_options = {k: v for k, v in options.items() if k in accepted}
+    return road_options, {k: v for k, v in options.items() if k not in accepted}
 
 
-def simulate(scenario=None, *, road="galerkin", modes=5, basis="odd",
-             elements=DEFAULT_ELEMENTS, integrator="event", separation=True,
+def integrator_option_names(integrator):
+    """Names of the options the integrator class ``integrator`` accepts."""
+    parameters = list(inspect.signature(integrator.__init__).parameters)
+    return [name for name in parameters if name not in ("self", "system", "initial", "progress")]
+
+
+def simulate(scenario=None, *, road="galerkin", integrator="event", separation=True,
              full_history=None, progress=False, tyre_reading="centre",
              check_stability=True, allow_unstable=False, **options):
     """Simulate the half-car on the road from its static state.
@@ -72,15 +57,10 @@ def simulate(scenario=None, *, road="galerkin", modes=5, basis="odd",
     ----------
     scenario : Scenario, optional
         Defaults to the paper's example (:func:`~galerkin.scenario.paper_scenario`).
-    road : {"galerkin", "fem", "rigid"}
-        Road model. ``"rigid"`` is Sec. 2.5b (``w = 0``).
-    modes : int
-        ``N`` for the Galerkin road.
-    basis : {"odd", "full"}
-        Galerkin basis: the paper's odd sine modes (default) or the complete
-        sine basis (MODEL_NOTES 2.1).
-    elements : int
-        Element count for the FE road (default :data:`DEFAULT_ELEMENTS`).
+    road : str or RoadModel
+        A registered road model (:data:`galerkin.road_models.ROAD_MODELS`:
+        ``"galerkin"``, the sine-series road; ``"fem"``, the finite-element
+        road; ``"rigid"``, Sec. 2.5b, ``w = 0``) or a road model built already.
     integrator : {"event", "event-implicit", "paper"}
         See :data:`galerkin.integrators.METHODS`. ``"event"`` on a sparse
         (finite-element) road selects ``"event-implicit"``: its spurious
@@ -95,7 +75,7 @@ def simulate(scenario=None, *, road="galerkin", modes=5, basis="odd",
     tyre_reading : {"centre", "patch-mean"}
         How the tyre reads the road deflection: at the patch centre (the
         paper, default) or as the patch mean, weighted as the load is spread
-        (energy-consistent, passive; :data:`galerkin.road_model.TYRE_READINGS`).
+        (energy-consistent, passive; :data:`galerkin.road_models.road_model.TYRE_READINGS`).
         Recorded in the result's road-model description.
     check_stability : bool
         Run the eigenvalue check of every reachable contact state before
@@ -105,7 +85,12 @@ def simulate(scenario=None, *, road="galerkin", modes=5, basis="odd",
         Integrate an unstable discretisation anyway (for study), with an
         :class:`~galerkin.stability.UnstableDiscretisationWarning`.
     **options
-        Passed to the integrator (e.g. ``substeps`` for ``"event"``).
+        The road model's options - for ``"galerkin"`` ``modes`` (``N``,
+        default 5) and ``basis`` (``"odd"``, the paper's, or ``"full"``, the
+        complete sine basis; MODEL_NOTES 2.1), for ``"fem"`` ``elements``
+        (default :data:`fem_reference.road_model_fem.DEFAULT_ELEMENTS`) -
+        and the integrator's (e.g. ``substeps`` for ``"event"``,
+        ``spectral_radius`` for ``"event-implicit"``); see :func:`split_options`.
 
     Returns
     -------
@@ -129,7 +114,8 @@ def simulate(scenario=None, *, road="galerkin", modes=5, basis="odd",
     for name, flag in (("check_stability", check_stability), ("allow_unstable", allow_unstable)):
         if not isinstance(flag, bool):
             raise ParameterError(name, flag, "True or False")
-    road_model = build_road(scenario, road, modes, basis, elements)
+    road_options, integrator_options = split_options(road, options)
+    road_model = build_road(scenario, road, **road_options)
     road_model = dataclasses.replace(
         road_model, description=dict(road_model.description, tyre_reading=tyre_reading))
     system = CoupledSystem(scenario, road_model, separation=separation,
@@ -145,11 +131,15 @@ def simulate(scenario=None, *, road="galerkin", modes=5, basis="odd",
                  "allowed_unstable": bool(allow_unstable and not report.stable)}
     initial = static_state(system)
     chosen = "event-implicit" if integrator == "event" and system.sparse else integrator
-    try:
-        stepper = METHODS[chosen](system, initial, progress=progress, **options)
-    except TypeError as error:
-        raise ParameterError("integrator options", sorted(options),
-                             f"options accepted by the {chosen!r} integrator ({error})") from None
+    allowed = integrator_option_names(METHODS[chosen])
+    for name in sorted(integrator_options):
+        if name not in allowed:
+            raise ParameterError(
+                name, integrator_options[name],
+                f"an option of the {chosen!r} integrator ({', '.join(allowed) or 'none'})"
+                + (f" or of road model {road!r} ({', '.join(sorted(road_option_names(road)))})"
+                   if isinstance(road, str) else ""))
+    stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
     recorder = Recorder(system, full_history=full_history)
     # The integrators work with many small products; multithreaded BLAS only
     # adds overhead there (and slows them badly on a loaded machine).
@@ -167,5 +157,5 @@ def simulate(scenario=None, *, road="galerkin", modes=5, basis="odd",
     )
 
 
-__all__ = ["simulate", "build_road", "ROAD_MODELS", "DEFAULT_ELEMENTS",
+__all__ = ["simulate", "split_options", "integrator_option_names",
            "UnstableDiscretisationError", "UnstableDiscretisationWarning"]

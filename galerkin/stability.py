@@ -105,6 +105,8 @@ import scipy.sparse.linalg as spla
 from threadpoolctl import threadpool_limits
 
 from .errors import ParameterError
+from .road_models import build_road
+from .scenario import Scenario, paper_scenario
 from .system import CONTACT_STATES, CoupledSystem
 from .vehicle import suspension_matrices
 
@@ -171,18 +173,6 @@ class UnstableDiscretisationError(RuntimeError):
 
 class UnstableDiscretisationWarning(RuntimeWarning):
     """Issued when an unstable discretisation is integrated on request."""
-
-
-def describe_road(road):
-    """One line naming the road model and its mesh or basis."""
-    d = road.description
-    kind = d.get("road_model")
-    if kind == "galerkin":
-        return f"{road.name} (Galerkin road, {d['basis']} sine basis, N = {d['modes']})"
-    if kind == "fem":
-        return (f"{road.name} (FE road, {d['elements']} cubic-Hermite elements, element "
-                f"lengths {d['smallest_element']:g} to {d['largest_element']:g} m)")
-    return f"{road.name} ({kind or 'road'} model, {road.size} coordinates)"
 
 
 def unstable_message(report):
@@ -788,19 +778,21 @@ def _analyse(system, states, method, shapes, tolerance, keep_eigenvalues):
             rigid_modes=rigid, eigenvalue_count=int(values.size + rigid), method=used,
             seconds=time.perf_counter() - started, shape=shape,
             eigenvalues=values if keep_eigenvalues else None))
-    return StabilityReport(road_name=system.road.name, road_text=describe_road(system.road),
+    return StabilityReport(road_name=system.road.name, road_text=system.road.describe(),
                            description=dict(system.road.description),
                            tyre_reading=system.tyre_reading, tolerance=float(tolerance),
                            states=tuple(entries))
 
 
-def stability(scenario=None, *, road="galerkin", modes=5, basis="odd", elements=64,
-              separation=True, tyre_reading="centre", method="auto", shapes=True,
-              tolerance=GROWTH_TOLERANCE):
+def stability(scenario=None, *, road="galerkin", separation=True, tyre_reading="centre",
+              method="auto", shapes=True, tolerance=GROWTH_TOLERANCE, **road_options):
     """Eigenvalue analysis of the coupled system, with the options of :func:`~galerkin.simulate`.
 
     Every contact state the run can reach is analysed (all four, or
-    ``(1, 1)`` with ``separation=False``).
+    ``(1, 1)`` with ``separation=False``). ``road`` is a registered name or a
+    :class:`~galerkin.road_models.RoadModel`; ``road_options`` are the road
+    model's (``modes``, ``basis``; ``elements``), with the same defaults as
+    in :func:`~galerkin.simulate`.
 
     Returns
     -------
@@ -812,15 +804,12 @@ def stability(scenario=None, *, road="galerkin", modes=5, basis="odd", elements=
     >>> report.stable, round(report.state((1, 1)).max_real_part, 2)
     (True, -1.36)
     """
-    from .scenario import Scenario, paper_scenario
-    from .simulate import build_road
-
     scenario = paper_scenario() if scenario is None else scenario
     if not isinstance(scenario, Scenario):
         raise ParameterError("scenario", scenario, "a galerkin.scenario.Scenario")
     if not isinstance(separation, bool):
         raise ParameterError("separation", separation, "True or False")
-    road_model = build_road(scenario, road, modes, basis, elements)
+    road_model = build_road(scenario, road, **road_options)
     system = CoupledSystem(scenario, road_model, separation=separation, tyre_reading=tyre_reading)
     return analyse_stability(system, method=method, shapes=shapes, tolerance=tolerance)
 
@@ -1211,4 +1200,4 @@ __all__ = ["GROWTH_TOLERANCE", "DENSE_LIMIT", "METHODS", "STATE_NAMES",
            "ModalTyreDamping", "first_order_matrix", "rigid_mode_count", "road_modes",
            "eigenvalues", "mode_shape", "analyse_stability", "stability",
            "check_discretisation", "modal_tyre_damping", "sine_tyre_damping",
-           "energy_balance", "describe_road", "unstable_message"]
+           "energy_balance", "unstable_message"]

@@ -2,14 +2,14 @@
 
 Generalised coordinates ``q = [u_b, psi_b, u_c, psi_c, a_1 .. a_n]``: the
 vehicle's four (:mod:`galerkin.vehicle`) followed by the road model's
-(:mod:`galerkin.road_model`). For any road model the tyre couples them through
+(:mod:`galerkin.road_models.road_model`). For any road model the tyre couples them through
 two vectors per wheel:
 
 * ``g_j`` with ``dz_j = g_j . q + r_Dj`` (tyre deflection, Eq. 3):
   ``g_j = [-(base row of wheel j), reading_j]``, where ``reading_j`` is the
   road model's centre reading (the paper, ``tyre_reading="centre"``) or its
   patch-mean reading (``tyre_reading="patch-mean"``, energy-consistent; see
-  :data:`galerkin.road_model.TYRE_READINGS`);
+  :data:`galerkin.road_models.road_model.TYRE_READINGS`);
 * ``h_j``, the generalised force of a unit tyre force of wheel ``j``: up on
   the axle, down on the road: ``h_j = [base row of wheel j, -load_j]``.
 
@@ -19,7 +19,8 @@ With the tyre force ``F_Lj = s_j Qbar_j`` and ``Qbar_j = k_L dz_j + c_L dz_j'``,
     F(t, s) = g f_gravity + sum_j s_j h_j (k_L r_Dj + c_L r_Dj').
 
 For the Galerkin road this reproduces Eqs. (44)-(47) term by term (see
-``tests/test_system.py``). The four contact states are assembled once, on
+``test_stiffness_and_damping_matrices_equation_47`` in
+``tests/test_hand_derived.py``). The four contact states are assembled once, on
 first use, never per time step.
 
 With the patch-mean reading ``diag(1, 1, 1, 1, row_scale) h_j = -g_j``, so
@@ -37,7 +38,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .errors import ParameterError
-from .road_model import TYRE_READINGS
+from .road_models import TYRE_READINGS
 from .vehicle import gravity_load, suspension_matrices, tyre_base_rows
 
 CONTACT_STATES = tuple(itertools.product((1, 0), repeat=2))
@@ -54,7 +55,7 @@ class CoupledSystem:
     separation : bool
         ``False`` fixes ``s = (1, 1)`` (bilateral tyres, Sec. 2.5a).
     tyre_reading : {"centre", "patch-mean"}
-        How the tyre reads the road deflection (:data:`~galerkin.road_model.TYRE_READINGS`):
+        How the tyre reads the road deflection (:data:`~galerkin.road_models.road_model.TYRE_READINGS`):
         at the patch centre (the paper, default) or as the patch mean.
 
     Attributes

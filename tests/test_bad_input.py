@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from galerkin import simulate
 from galerkin.cli import main
 from galerkin.errors import ParameterError
-from galerkin.road_model_galerkin import galerkin_road
+from galerkin.road_models.sine import galerkin_road
 from galerkin.road_profile import ParabolicBumps
 from galerkin.scenario import RoadBeam, RunControls, Scenario, Vehicle, paper_scenario
 
@@ -217,10 +217,18 @@ def test_unknown_road_model(scenario, road):
 
 
 def test_bad_integrator_options(scenario):
-    error = raises("integrator options", ["bogus"], simulate, scenario, bogus=1)
-    assert "event" in error.allowed
-    raises("integrator options", ["substeps"], simulate, scenario, integrator="paper",
-           substeps=2)
+    error = raises("bogus", 1, simulate, scenario, bogus=1)
+    assert "'event' integrator (substeps)" in error.allowed
+    assert "road model 'galerkin' (basis, modes)" in error.allowed
+    raises("substeps", 2, simulate, scenario, integrator="paper", substeps=2)
+
+
+@pytest.mark.parametrize("road, option, value", [("galerkin", "elements", 64),
+                                                 ("rigid", "modes", 5), ("fem", "basis", "full")])
+def test_road_option_of_another_road_model(scenario, road, option, value):
+    """An option the chosen road model does not take is refused, never ignored."""
+    error = raises(option, value, simulate, scenario, road=road, **{option: value})
+    assert repr(road) in error.allowed
     for value in (0, -1, 2.5, True):
         raises("substeps", value, simulate, scenario, substeps=value)
 

@@ -43,7 +43,7 @@ import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from galerkin.road_model_galerkin import galerkin_road
+from galerkin.road_models.sine import galerkin_road
 from galerkin.scenario import paper_scenario
 from fem_reference.hermite_beam import hermite_space
 from fem_reference.road_model_fem import fem_road

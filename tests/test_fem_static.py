@@ -25,8 +25,8 @@ import scipy.sparse.linalg as spla
 from numpy.polynomial import Polynomial
 
 from galerkin.errors import ParameterError
-from galerkin.road_model import RoadModel
-from galerkin.road_model_galerkin import galerkin_road
+from galerkin.road_models import RoadModel
+from galerkin.road_models.sine import galerkin_road
 from galerkin.scenario import paper_scenario
 from fem_reference.hermite_beam import hermite_space
 from fem_reference.mesh import (MAX_ELEMENTS, interval_element_counts, mandatory_nodes,

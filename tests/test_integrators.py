@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 from galerkin import simulate
 from galerkin.errors import ChatteringError
 from galerkin.integrators.common import CHATTER_COUNT, ContactTracker
-from galerkin.road_model_galerkin import galerkin_road
+from galerkin.road_models.sine import galerkin_road
 from galerkin.scenario import paper_scenario
 from galerkin.static import static_state
 from galerkin.system import CoupledSystem

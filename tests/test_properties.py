@@ -52,8 +52,8 @@ from hypothesis.control import currently_in_test_context
 import strategies as S
 from galerkin import simulate
 from galerkin.errors import ChatteringError
-from galerkin.road_model_galerkin import galerkin_road
-from galerkin.road_model_rigid import rigid_road
+from galerkin.road_models.sine import galerkin_road
+from galerkin.road_models.rigid import rigid_road
 from galerkin.road_profile import ParabolicBumps
 from galerkin.scenario import PRESSURE_DISTRIBUTIONS, paper_scenario
 from galerkin.static import static_state

@@ -32,10 +32,11 @@ from fem_reference.road_model_fem import fem_road
 from galerkin import simulate
 from galerkin.cli import main
 from galerkin.errors import ParameterError
-from galerkin.road_model_galerkin import galerkin_road
-from galerkin.road_model_rigid import rigid_road
+from galerkin.road_models.sine import galerkin_road
+from galerkin.road_models.rigid import rigid_road
 from galerkin.scenario import paper_scenario
-from galerkin.simulate import DEFAULT_ELEMENTS, UnstableDiscretisationError
+from fem_reference.road_model_fem import DEFAULT_ELEMENTS
+from galerkin.simulate import UnstableDiscretisationError
 from galerkin.stability import (GROWTH_TOLERANCE, UnstableDiscretisationWarning,
                                 analyse_stability, check_discretisation, eigenvalues,
                                 energy_balance, modal_tyre_damping, sine_tyre_damping,
@@ -338,13 +339,13 @@ def _run(argv):
     return status, out.getvalue(), err.getvalue()
 
 
-def test_cli_stability_reports_both_road_models():
+def test_cli_stability_reports_every_registered_road_model():
     status, out, _ = _run(["stability", "--json"])
     assert status == 0
     data = json.loads(out)
     assert data["stable"] is True
     names = [a["road_model"]["name"] for a in data["analyses"]]
-    assert names == ["galerkin-odd-N5", f"fem-E{DEFAULT_ELEMENTS}"]
+    assert names == ["galerkin-odd-N5", f"fem-E{DEFAULT_ELEMENTS}", "rigid"]
     first = data["analyses"][0]["states"][0]
     assert first["state"] == [1, 1] and first["max_real_part_1_s"] == pytest.approx(-1.3646,
                                                                                      abs=1e-3)

@@ -21,7 +21,7 @@ from threadpoolctl import threadpool_limits
 
 from galerkin import simulate
 from galerkin.integrators import Switch, separation_intervals
-from galerkin.road_model_galerkin import galerkin_road
+from galerkin.road_models.sine import galerkin_road
 from galerkin.static import static_state
 from galerkin.system import CoupledSystem
 

@@ -20,7 +20,7 @@ from scipy.integrate import solve_ivp
 from fem_reference.mesh import interval_element_counts, mandatory_nodes, patch_points, subdivide
 from fem_reference.road_model_fem import fem_road, fem_road_on_nodes
 from galerkin import simulate
-from galerkin.road_model_galerkin import galerkin_road
+from galerkin.road_models.sine import galerkin_road
 from galerkin.scenario import paper_scenario
 
 from .study import Check, Figure, StudyResult, Table

@@ -2,7 +2,7 @@
 
 The same vehicle on the same road beam, discretised two independent ways:
 the sine series with the complete basis ``sin(n pi y / L)`` (growing ``N``,
-:mod:`galerkin.road_model_galerkin`) and cubic-Hermite finite elements
+:mod:`galerkin.road_models.sine`) and cubic-Hermite finite elements
 (growing element count ``E``, :mod:`fem_reference`). For the linear,
 always-in-contact problem the complete sine series is an exact modal
 decomposition of the beam, so both must converge to the same solution
@@ -37,7 +37,7 @@ import scipy.linalg as la
 from threadpoolctl import threadpool_limits
 
 from galerkin import simulate
-from galerkin.road_model_galerkin import galerkin_road
+from galerkin.road_models.sine import galerkin_road
 from galerkin.road_profile import WHEELS
 from galerkin.scenario import paper_scenario
 from galerkin.static import static_state

@@ -20,10 +20,11 @@ import numpy as np
 
 from fem_reference.road_model_fem import fem_road
 from galerkin import simulate
-from galerkin.road_model_galerkin import galerkin_road
+from galerkin.road_models.sine import galerkin_road
 from galerkin.road_profile import WHEELS
 from galerkin.scenario import paper_scenario
-from galerkin.simulate import DEFAULT_ELEMENTS, UnstableDiscretisationError
+from fem_reference.road_model_fem import DEFAULT_ELEMENTS
+from galerkin.simulate import UnstableDiscretisationError
 from galerkin.stability import (GROWTH_TOLERANCE, analyse_stability, eigenvalues,
                                 energy_balance, modal_tyre_damping, road_modes,
                                 sine_tyre_damping)

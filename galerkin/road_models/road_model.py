@@ -1,8 +1,9 @@
 """Contract between a discretised road and the coupled vehicle-road system.
 
-Every road model - the modal Galerkin road of :mod:`galerkin.road_model_galerkin`,
-the rigid road of :mod:`galerkin.road_model_rigid` and the finite-element road
-of :mod:`fem_reference` - is a :class:`RoadModel`. The coupled system
+Every road model - the modal Galerkin road of :mod:`galerkin.road_models.sine`,
+the rigid road of :mod:`galerkin.road_models.rigid` and the finite-element road
+of :mod:`fem_reference` - is a :class:`RoadModel`, registered by name in
+:mod:`galerkin.road_models.registry`. The coupled system
 (:mod:`galerkin.system`) needs nothing else from it, so the vehicle, the
 contact law, the static state, the integrators and the results are shared by
 all road models, and no road model needs to know about the vehicle.
@@ -34,6 +35,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from ..errors import ParameterError
 
 TYRE_READINGS = ("centre", "patch-mean")
 """How the tyre reads the road deflection.
@@ -112,3 +115,46 @@ class RoadModel:
         Optional for implementers; used for figures.
         """
         raise NotImplementedError(f"{type(self).__name__} does not evaluate w(y)")
+
+    def describe(self):
+        """One line naming the road model and its mesh or basis (for messages).
+
+        Implementers override it to name what sets their resolution.
+
+        >>> from galerkin.road_models import rigid_road
+        >>> rigid_road().describe()
+        'rigid (rigid model, 0 coordinates)'
+        """
+        kind = self.description.get("road_model", "road")
+        return f"{self.name} ({kind} model, {self.size} coordinates)"
+
+    def check(self):
+        """Raise ParameterError unless the arrays have the shapes and values of the contract.
+
+        Called by :func:`galerkin.road_models.build_road` on every road model, so
+        that a user-built instance fails early with a clear message rather than
+        deep inside the coupled system.
+
+        >>> from galerkin.road_models import rigid_road
+        >>> rigid_road().check() is None
+        True
+        """
+        n = self.size
+        square = {"mass": self.mass, "damping": self.damping, "stiffness": self.stiffness}
+        for name, matrix in square.items():
+            if getattr(matrix, "shape", None) != (n, n):
+                raise ParameterError(f"road.{name}", getattr(matrix, "shape", matrix),
+                                     f"a matrix of shape ({n}, {n}) (n = gravity_load size)")
+        rows = {"load": self.load, "reading": self.reading,
+                "patch_mean_reading": self.patch_mean_reading}
+        for name, array in rows.items():
+            if array is None and name == "patch_mean_reading":
+                continue
+            if np.shape(array) != (2, n):
+                raise ParameterError(f"road.{name}", np.shape(array),
+                                     f"an array of shape (2, {n}), one row per wheel")
+        for name, array in dict(rows, gravity_load=self.gravity_load).items():
+            if array is not None and not np.all(np.isfinite(array)):
+                raise ParameterError(f"road.{name}", "non-finite entries", "finite numbers")
+        if self.row_scale is not None and np.shape(self.row_scale) != (n,):
+            raise ParameterError("road.row_scale", np.shape(self.row_scale), f"shape ({n},)")

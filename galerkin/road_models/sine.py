@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ParameterError
+from ..errors import ParameterError
 from .road_model import RoadModel
 
 BASES = ("odd", "full")
@@ -86,6 +86,16 @@ class GalerkinRoad(RoadModel):
         """``w(y) = sum_l T_l sin(n_l pi y / L)``, m; ``y`` in m."""
         shapes = np.sin(np.outer(np.atleast_1d(y), self.wave_numbers) * np.pi / self.length)
         return shapes @ np.asarray(coordinates)
+
+    def describe(self):
+        """The road's name, basis and ``N``.
+
+        >>> from galerkin.scenario import paper_scenario
+        >>> galerkin_road(paper_scenario()).describe()
+        'galerkin-odd-N5 (Galerkin road, odd sine basis, N = 5)'
+        """
+        d = self.description
+        return f"{self.name} (Galerkin road, {d['basis']} sine basis, N = {d['modes']})"
 
 
 def galerkin_road(scenario, modes=5, basis="odd"):
