@@ -24,7 +24,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from matplotlib.figure import Figure  # noqa: E402
-from threadpoolctl import threadpool_limits  # noqa: E402
+from galerkin.threads import single_threaded_blas  # noqa: E402
 
 from galerkin import paper_scenario, simulate  # noqa: E402
 from galerkin.output import save_figure, write_json  # noqa: E402
@@ -43,7 +43,7 @@ def main(argv=None):
     print("1. The paper's example (odd basis, N = 5, 50001 outputs, 5 s)")
     event_time, event = best_time(lambda: simulate(scenario), repeat=5)
     paper_time, paper = best_time(lambda: simulate(scenario, integrator="paper"), repeat=2)
-    with threadpool_limits(limits=1, user_api="blas"):
+    with single_threaded_blas():
         ivp_time, ivp = best_time(lambda: solve_ivp_reference(scenario), repeat=1)
     rows = [("event (this project)", event_time, 0.0),
             ("paper procedure, dt = 1e-4 s", paper_time,

@@ -11,8 +11,6 @@ from __future__ import annotations
 import dataclasses
 import inspect
 
-from threadpoolctl import threadpool_limits
-
 from .errors import ParameterError
 from .integrators import METHODS, Recorder, separation_intervals
 from .result import SimulationResult
@@ -22,6 +20,7 @@ from .stability import (UnstableDiscretisationError, UnstableDiscretisationWarni
                         check_discretisation)
 from .static import static_state
 from .system import CoupledSystem
+from .threads import single_threaded_blas
 
 
 def split_options(road, options):
@@ -143,7 +142,7 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
     recorder = Recorder(system, full_history=full_history)
     # The integrators work with many small products; multithreaded BLAS only
     # adds overhead there (and slows them badly on a loaded machine).
-    with threadpool_limits(limits=1, user_api="blas"):
+    with single_threaded_blas():
         switches = stepper.run(recorder)
     return SimulationResult(
         scenario=scenario, road=road_model, separation=system.separation,

@@ -102,12 +102,12 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from threadpoolctl import threadpool_limits
 
 from .errors import ParameterError
 from .road_models import build_road
 from .scenario import Scenario, paper_scenario
 from .system import CONTACT_STATES, CoupledSystem
+from .threads import single_threaded_blas
 from .vehicle import suspension_matrices
 
 GROWTH_TOLERANCE = 1e-6
@@ -649,7 +649,7 @@ def eigenvalues(system, state, method="auto", modes=None):
         raise ParameterError("method", method, "one of " + ", ".join(METHODS))
     state = tuple(int(v) for v in state)
     if 2 * system.size > 100:
-        with threadpool_limits(limits=1, user_api="blas"):
+        with single_threaded_blas():
             return _eigenvalues(system, state, method, modes)
     return _eigenvalues(system, state, method, modes)
 
@@ -755,7 +755,7 @@ def analyse_stability(system, states=None, method="auto", shapes=True,
     if 2 * system.size <= 100:  # tiny: BLAS threads are never started
         return _analyse(system, states, method, shapes, tolerance, keep_eigenvalues)
     # one thread: faster at these sizes, and much faster on a loaded machine
-    with threadpool_limits(limits=1, user_api="blas"):
+    with single_threaded_blas():
         return _analyse(system, states, method, shapes, tolerance, keep_eigenvalues)
 
 
@@ -834,7 +834,7 @@ def check_discretisation(system, allow_unstable=False, method="auto",
         return report
     # the worst mode's shape goes into the message
     worst = report.worst
-    with threadpool_limits(limits=1, user_api="blas"):
+    with single_threaded_blas():
         shape = mode_shape(system, worst.state, worst.eigenvalue)
     shaped = tuple(
         dataclasses.replace(entry, shape=shape) if entry is worst else entry

@@ -36,7 +36,7 @@ FEM: max |w_left - w_right|                                  1.3e-3 m   > 1e-3 m
 
 import numpy as np
 import pytest
-from threadpoolctl import threadpool_limits
+from galerkin.threads import single_threaded_blas
 
 from fem_reference.mesh import interval_element_counts, mandatory_nodes, patch_points, subdivide
 from fem_reference.road_model_fem import fem_road, fem_road_on_nodes
@@ -97,8 +97,8 @@ def losses(result):
 
 
 @pytest.fixture(scope="module", autouse=True)
-def single_threaded_blas():
-    with threadpool_limits(limits=1, user_api="blas"):
+def blas_on_one_thread():
+    with single_threaded_blas():
         yield
 
 

@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from threadpoolctl import threadpool_limits
+from galerkin.threads import single_threaded_blas
 
 from galerkin import simulate
 from galerkin.integrators import Switch, separation_intervals
@@ -124,7 +124,7 @@ def work_precision(scenario, quick=False, repeat=1):
     points = {}
 
     def add(label, function, extract):
-        with threadpool_limits(limits=1, user_api="blas"):
+        with single_threaded_blas():
             seconds, value = best_time(function, repeat)
         points.setdefault(label, []).append(
             (seconds, max(contact_loss_error(extract(value), reference), 1e-16)))

@@ -13,6 +13,14 @@ Contract for implementers:
 * Deterministic: the same inputs give the same tables and checks.
 * The tests run the quick version and assert that every check passes,
   so the bands in the report and in the tests are the same numbers.
+* Built from small *section functions*, each returning a :class:`Section`
+  (its paragraph and the checks, tables, figures and data behind it), merged
+  into the :class:`StudyResult` by :func:`merge_sections`.
+
+>>> part = Section(text="A paragraph.", checks=(Check("x", 1.0, 0.0, 2.0),), data={"x": 1.0})
+>>> result = merge_sections("demo", "Demo", [part, Section(text="Another.")])
+>>> result.passed, result.text.splitlines(), result.data
+(True, ['A paragraph.', '', 'Another.'], {'x': 1.0})
 """
 
 from __future__ import annotations
@@ -100,6 +108,49 @@ class Figure:
     caption: str
     draw: object
     size: tuple = (8.0, 4.5)
+
+
+@dataclass(frozen=True)
+class Section:
+    """One part of a study: a paragraph and the checks, tables and figures behind it.
+
+    Attributes
+    ----------
+    text : str
+        Markdown paragraph(s); empty for a section that only contributes data.
+    checks, tables, figures : sequence
+        :class:`Check`, :class:`Table` and :class:`Figure` objects, in report order.
+    data : dict
+        JSON-ready raw numbers; keys must be unique across a study's sections.
+    """
+
+    text: str = ""
+    checks: tuple = ()
+    tables: tuple = ()
+    figures: tuple = ()
+    data: dict = field(default_factory=dict)
+
+
+def merge_sections(key, title, sections):
+    """One :class:`StudyResult` from its sections, in order.
+
+    Paragraphs are joined by blank lines; checks, tables and figures are
+    concatenated; ``data`` dictionaries are merged, and a key given by two
+    sections is an error (one number, one place).
+    """
+    data = {}
+    for section in sections:
+        twice = set(data) & set(section.data)
+        if twice:
+            raise ValueError(f"study {key!r}: data keys {sorted(twice)} given by two sections")
+        data.update(section.data)
+    return StudyResult(
+        key=key, title=title,
+        text="\n\n".join(section.text for section in sections if section.text),
+        tables=[t for section in sections for t in section.tables],
+        figures=[f for section in sections for f in section.figures],
+        checks=[c for section in sections for c in section.checks],
+        data=data)
 
 
 @dataclass

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
-from threadpoolctl import threadpool_limits
+from galerkin.threads import single_threaded_blas
 
 from galerkin import simulate
 from galerkin.road_models.sine import galerkin_road
@@ -326,7 +326,7 @@ def cross_model_study(quick=False):
     """Galerkin (complete basis) versus FEM; see the module docstring."""
     # many small dense products and eigenproblems: multithreaded BLAS only adds
     # overhead (and is badly slowed on a shared machine), as in simulate()
-    with threadpool_limits(limits=1, user_api="blas"):
+    with single_threaded_blas():
         return _study(bool(quick))
 
 

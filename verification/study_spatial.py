@@ -52,7 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 import scipy.sparse.linalg as spla
-from threadpoolctl import threadpool_limits
+from galerkin.threads import single_threaded_blas
 
 from fem_reference.mesh import interval_element_counts, mandatory_nodes, patch_points, subdivide
 from fem_reference.road_model_fem import fem_road, fem_road_on_nodes
@@ -467,7 +467,7 @@ def spatial_study(quick=False):
     StudyResult
     """
     started = time.perf_counter()
-    with threadpool_limits(limits=1, user_api="blas"):
+    with single_threaded_blas():
         result = _spatial_study(QUICK if quick else FULL, quick)
     result.seconds = time.perf_counter() - started
     return result

@@ -53,7 +53,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from threadpoolctl import threadpool_limits
+from galerkin.threads import single_threaded_blas
 
 from galerkin import simulate
 from galerkin.scenario import paper_scenario
@@ -162,7 +162,7 @@ def temporal_study(quick=False):
     StudyResult
     """
     started = time.perf_counter()
-    with threadpool_limits(limits=1, user_api="blas"):
+    with single_threaded_blas():
         result = _temporal_study(QUICK if quick else FULL, quick)
     result.seconds = time.perf_counter() - started
     return result
