@@ -26,6 +26,7 @@ from galerkin.output import save_figure, write_json, write_text
 
 STUDIES = {
     "paper_example": "verification.study_paper_example:paper_example_study",
+    "published": "verification.study_published:published_study",
     "closed_form": "verification.study_closed_form:closed_form_study",
     "invariance": "verification.study_invariance:invariance_study",
     "spatial": "verification.study_spatial:spatial_study",
