@@ -5,9 +5,23 @@ from pathlib import Path
 
 import pytest
 
+from verification.published_readings import distance_to_published
+
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
 REPORT = ROOT / "reports" / "report.json"
+
+PAPER_EXAMPLE_ROWS = {
+    "paper's model: odd basis, N = 5, event integrator":
+        lambda example: example["contact_loss_time_s"],
+    "same, the paper's procedure at dt = 1e-4 s":
+        lambda example: example["paper_procedure_contact_loss_time_s"],
+    "corrected: complete basis, N = 40":
+        lambda example: example["full_basis_contact_loss_time_s"]["40"],
+    "independent FE road, 128 elements (event-implicit, dt = 1e-4 s)":
+        lambda example: example["fem_contact_loss_time_s"]["128"],
+}
+"""Headline table rows: label -> the row's contact-loss times in the paper_example study's data."""
 
 
 @pytest.mark.skipif(not REPORT.exists(), reason="no committed report")
@@ -16,13 +30,27 @@ def test_headline_numbers_match_the_committed_report():
     assert not data["quick"]
     assert f"**{data['checks_passed']} of {data['checks_total']} checks pass.**" in README
     example = data["studies"]["paper_example"]["data"]
-    rows = {
-        "paper's model: odd basis, N = 5, event integrator": example["contact_loss_time_s"],
-        "same, the paper's procedure at dt = 1e-4 s":
-            example["paper_procedure_contact_loss_time_s"],
-        "corrected: complete basis, N = 40": example["full_basis_contact_loss_time_s"]["40"],
-        "independent FE road, 128 elements (event-implicit, dt = 1e-4 s)":
-            example["fem_contact_loss_time_s"]["128"],
-    }
-    for label, loss in rows.items():
+    for label, row in PAPER_EXAMPLE_ROWS.items():
+        loss = row(example)
         assert f"| {label} | {loss['left']:.6f} | {loss['right']:.6f} |" in README, label
+
+
+@pytest.mark.skipif(not REPORT.exists(), reason="no committed report")
+def test_published_values_and_verdict_match_the_committed_report():
+    data = json.loads(REPORT.read_text())
+    assert "published" in data["studies"], \
+        "the committed report predates the published study: regenerate it (halfcar report)"
+    published = data["studies"]["published"]["data"]
+    example = data["studies"]["paper_example"]["data"]
+    values = published["published_contact_loss_time_s"]
+    assert (f"| published (the paper, Sec. 4 (c)) | {values['left']:.4f} | "
+            f"{values['right']:.4f} | - |") in README
+    for label, row in PAPER_EXAMPLE_ROWS.items():
+        loss = row(example)
+        distance = float(distance_to_published(loss["left"], loss["right"]))
+        assert (f"| {label} | {loss['left']:.6f} | {loss['right']:.6f} | {distance:.1f} |"
+                in README), label
+    prose = " ".join(README.split())  # the sentences are wrapped in the README
+    for sentence in (published["verdict"]["sentence"], published["verdict"]["per_wheel_sentence"],
+                     published["speed_sweep"]["sentence"]):
+        assert " ".join(sentence.split()) in prose, sentence

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import itertools
 import time
+from collections import Counter
 from typing import NamedTuple
 
 import numpy as np
@@ -164,14 +165,19 @@ def _comparison_section(scenario, quick, runs):
               float(np.max(np.abs(procedure - ours))), 0.0, 2 * step, "s",
               "the lagged contact state errs by up to one step at each end of an interval"),
     ]
+    longer = (WHEELS[int(np.argmax(ours))], WHEELS[int(np.argmax(published))])
     text = (f"The paper's sentence (Sec. 4 c): \"{PUBLISHED_SENTENCE}\" This project's paper "
             f"as written gives {ours[0]:.6f} s left and {ours[1]:.6f} s right: "
             f"{ours[0] / published[0]:.2f} and {ours[1] / published[1]:.2f} times the published "
             f"values, {1e3 * (ours[0] - published[0]):+.1f} ms and "
             f"{1e3 * (ours[1] - published[1]):+.1f} ms. The uncertainty bands are "
-            f"{1e3 * band[0]:.2f} ms and {1e3 * band[1]:.2f} ms, so the numerical error of "
-            "this project's computation cannot explain the difference. The order is reversed "
-            "too: here the right wheel is off longer; in the paper the left one.")
+            f"{1e3 * band[0]:.2f} ms and {1e3 * band[1]:.2f} ms: "
+            + ("the numerical error of this project's computation cannot explain the "
+               "difference." if np.all(np.abs(ours - published) > band) else
+               "the published values are within them on some wheel.")
+            + (f" The order is reversed too: here the {longer[0]} wheel is off longer, in the "
+               f"paper the {longer[1]} one." if longer[0] != longer[1]
+               else " The order of the wheels agrees."))
     data = {"published_contact_loss_time_s": dict(PUBLISHED_CONTACT_LOSS_S),
             "published_sentence": PUBLISHED_SENTENCE,
             "paper_as_written_contact_loss_time_s": result.contact_loss_time,
@@ -297,9 +303,13 @@ def _single_readings_section(runs, readings):
               "only parameter validation may reject a reading (patches overlapping or off "
               "the beam); the search must cover the rest"),
     ]
-    closest = sorted(ran, key=lambda o: o.distance_ms)[:3]
-    text = (f"One at a time, {len(outcomes)} readings ({len(outcomes) - len(ran)} rejected by "
-            "parameter validation or the stability check). Closest to the published pair: "
+    closest = sorted((o for o in ran if min(o.separations) > 0),
+                     key=lambda o: o.distance_ms)[:3]
+    failures = Counter(o.failure.split(":")[0] for o in outcomes if not o.ran)
+    text = (f"One at a time, {len(outcomes)} readings; {len(outcomes) - len(ran)} rejected ("
+            + (", ".join(f"{kind}: {count}" for kind, count in sorted(failures.items()))
+               or "none") + "). Closest to the published pair among those in which both wheels "
+            "leave the road: "
             + "; ".join(f"'{o.reading.name}' ({o.left:.4f} s, {o.right:.4f} s; "
                         f"{o.distance_ms:.1f} ms)" for o in closest)
             + f". The paper as written is {base.distance_ms:.1f} ms off.")
@@ -566,7 +576,7 @@ def _speed_sweep_section(scenario, speeds, as_written):
                     "(left) and number of separations (right) per wheel against speed, the "
                     "paper's bumps; stars: the published values at 10 km/h.",
                     _sweep_drawer(good), (10.0, 4.0))
-    data = {"speed_sweep": {"speeds_km_h": [r[0] for r in good],
+    data = {"speed_sweep": {"sentence": text, "speeds_km_h": [r[0] for r in good],
                             "contact_loss_time_s": {w: [r[2 + j] for r in good]
                                                     for j, w in enumerate(WHEELS)},
                             "separations": {w: [r[4 + j] for r in good]
