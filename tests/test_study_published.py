@@ -21,6 +21,7 @@ from matplotlib.figure import Figure as MplFigure  # noqa: E402
 
 from galerkin import ParameterError, Scenario, paper_scenario, simulate  # noqa: E402
 from galerkin.integrators import NewmarkPaper  # noqa: E402
+from galerkin.road_models import road_option_names  # noqa: E402
 from verification.published_readings import (AS_WRITTEN, PUBLISHED_CONTACT_LOSS_S,  # noqa: E402
                                              PUBLISHED_SENTENCE, READINGS,
                                              REPRODUCTION_TOLERANCE_S, SCALED_PARAMETERS,
@@ -52,7 +53,7 @@ def test_every_reading_builds_a_valid_scenario_or_is_rejected_by_the_geometry():
     names = [r.name for r in READINGS]
     assert len(set(names)) == len(names) and READINGS[0] is AS_WRITTEN
     assert {r.group for r in READINGS} == {"-", "a", "b", "c", "d"}
-    accepted = set(inspect.signature(simulate).parameters) \
+    accepted = set(inspect.signature(simulate).parameters) | road_option_names("galerkin") \
         | set(inspect.signature(NewmarkPaper.__init__).parameters) | {"substeps"}
     rejected = set()
     for reading in READINGS:

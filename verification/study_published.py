@@ -22,7 +22,6 @@ its own checks, tables, figures, text and data.
 from __future__ import annotations
 
 import itertools
-import time
 from collections import Counter
 from typing import NamedTuple
 
@@ -38,7 +37,7 @@ from .published_readings import (AS_WRITTEN, MAX_CHANGES_FOR_REPRODUCTION,
                                  REPRODUCTION_TOLERANCE_S, combinable, combine,
                                  contact_loss_times, distance_to_published,
                                  look_elsewhere_fraction, reading_named)
-from .study import Check, Figure, StudyResult, Table
+from .study import Check, Figure, Section, Table, merge_sections
 
 LANDED_CONTACT_LOSS_S = {"left": 0.057027, "right": 0.153993}
 """The paper-as-written result as landed in the committed report (6 decimals)."""
@@ -72,14 +71,9 @@ RUN_FAILURES = (ParameterError, UnstableDiscretisationError, ChatteringError)
 """Errors that make a reading a failed row instead of stopping the study."""
 
 
-class _Section(NamedTuple):
-    """What one section of the study contributes."""
-
-    checks: list
-    tables: list
-    figures: list
-    text: str
-    data: dict
+def _section(checks, tables, figures, text, data):
+    return Section(text=text, checks=tuple(checks), tables=tuple(tables),
+                   figures=tuple(figures), data=data)
 
 
 class _Outcome(NamedTuple):
@@ -184,7 +178,7 @@ def _comparison_section(scenario, quick, runs):
             "paper_procedure_contact_loss_time_s": paper_way.contact_loss_time,
             "ratio_this_over_published": dict(zip(WHEELS, (ours / published).tolist())),
             "uncertainty_band_s": dict(zip(WHEELS, band.tolist()))}
-    return _Section(checks, [table], [], text, data), result
+    return _section(checks, [table], [], text, data), result
 
 
 def _instant_text(t, bump):
@@ -239,7 +233,7 @@ def _intervals_section(result):
         f"{r[8]:.2f} times the static load)" for r in rows) + ".")
     data = {"separation_intervals_s": {w: [[float(a), float(b)] for a, b in iv]
                                        for w, iv in zip(WHEELS, result.separation_intervals)}}
-    return _Section([], [table], [figure], text, data)
+    return _section([], [table], [figure], text, data)
 
 
 def _separation_drawer(result, margin=0.1):
@@ -313,7 +307,7 @@ def _single_readings_section(runs, readings):
             + "; ".join(f"'{o.reading.name}' ({o.left:.4f} s, {o.right:.4f} s; "
                         f"{o.distance_ms:.1f} ms)" for o in closest)
             + f". The paper as written is {base.distance_ms:.1f} ms off.")
-    return _Section(checks, [table], [], text, {"readings_run": len(ran),
+    return _section(checks, [table], [], text, {"readings_run": len(ran),
                                                  "readings_failed": len(outcomes) - len(ran)}), \
         outcomes
 
@@ -354,7 +348,7 @@ def _pair_readings_section(runs, single_outcomes, per_wheel):
             f"published value ({', '.join(repr(r.name) for r in candidates)}) give "
             f"{len(pairs)} combinable pairs.")
     data = {"pair_candidates": [r.name for r in candidates], "pairs_run": len(outcomes)}
-    return _Section([], [table], [], text, data), outcomes
+    return _section([], [table], [], text, data), outcomes
 
 
 def _changes_text(count):
@@ -467,7 +461,7 @@ def _verdict_section(outcomes):
     text = (f"**Verdict.** {sentence} {per_wheel_text} The closest reading's separations last "
             f"{mean_ms[0]:.1f} ms (left) and {mean_ms[1]:.1f} ms (right) on average; the paper's "
             f"Fig. 9 shows flat pieces.\n\n{method}")
-    return _Section(_verdict_checks(best_eligible), [table], [figure], text, data)
+    return _section(_verdict_checks(best_eligible), [table], [figure], text, data)
 
 
 def _verdict_checks(best_eligible):
@@ -581,7 +575,7 @@ def _speed_sweep_section(scenario, speeds, as_written):
                                                     for j, w in enumerate(WHEELS)},
                             "separations": {w: [r[4 + j] for r in good]
                                             for j, w in enumerate(WHEELS)}}}
-    return _Section(checks, [table], [figure], text, data)
+    return _section(checks, [table], [figure], text, data)
 
 
 def _sweep_text(rows):
@@ -624,7 +618,6 @@ def _sweep_drawer(rows):
 
 def published_study(quick=False):
     """Compare, search the readings, state the verdict, sweep the speed; see the module."""
-    started = time.perf_counter()
     scenario = paper_scenario()
     runs = _Runs(scenario)
     comparison, as_written = _comparison_section(scenario, quick, runs)
@@ -636,12 +629,4 @@ def published_study(quick=False):
                 _verdict_section(single_outcomes + pair_outcomes),
                 _speed_sweep_section(scenario, SWEEP_SPEEDS_KMH[quick],
                                      as_written.contact_loss_time)]
-    data = {}
-    for section in sections:
-        data.update(section.data)
-    return StudyResult("published", "The paper's published contact-loss times",
-                       "\n\n".join(s.text for s in sections),
-                       [t for s in sections for t in s.tables],
-                       [f for s in sections for f in s.figures],
-                       [c for s in sections for c in s.checks], data,
-                       time.perf_counter() - started)
+    return merge_sections("published", "The paper's published contact-loss times", sections)
