@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 from . import __version__
 from .errors import ChatteringError, ParameterError
@@ -118,7 +119,86 @@ def build_parser():
                      help="run only these studies (keys of verification.report.STUDIES)")
     rep.add_argument("--quiet", action="store_true", help="no progress on stderr")
     rep.set_defaults(handler=_report)
+    _add_reference_commands(commands)
     return parser
+
+
+def _add_reference_commands(commands):
+    """``halfcar reference build|verify`` and ``halfcar compare``."""
+    ref = commands.add_parser(
+        "reference", help="the reference suite for other implementations: build or verify it")
+    actions = ref.add_subparsers(dest="action", required=True)
+    build = actions.add_parser("build", help="run every case and write the suite")
+    verify = actions.add_parser("verify", help="rebuild the cases and check the committed "
+                                "suite still matches (within tolerance; by hash)")
+    for action in (build, verify):
+        action.add_argument("--out" if action is build else "--suite", dest="directory",
+                            metavar="DIR", default=None,
+                            help="suite directory (default: the installed suite, "
+                                 "verification/reference_data)")
+        action.add_argument("--case", dest="cases", action="append", default=None,
+                            metavar="NAME", help="only this case (repeatable)")
+        action.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    build.set_defaults(handler=_reference_build)
+    verify.set_defaults(handler=_reference_verify)
+    cmp_ = commands.add_parser(
+        "compare", help="compare another implementation's output with a reference case "
+                        "(exit 0 all pass, 1 something fails, 2 bad input)")
+    cmp_.add_argument("case", metavar="CASE",
+                      help="case name, case directory, or 'all' for a directory of outputs")
+    cmp_.add_argument("other", metavar="OTHER", help="CSV, JSON or directory (see the README)")
+    cmp_.add_argument("--columns", default=None, metavar="THEIR=OURS,...",
+                      help="map OTHER's column names to halfcar's history.csv names")
+    cmp_.add_argument("--out", metavar="DIR", default=None,
+                      help="write comparison.md, comparison.json and overlay figures here")
+    cmp_.set_defaults(handler=_compare)
+
+
+def _reference_build(arguments):
+    from verification.reference_suite import DEFAULT_DIRECTORY, build_suite
+
+    progress = None if arguments.quiet else (lambda text: print(text, file=sys.stderr))
+    directory = build_suite(arguments.directory or DEFAULT_DIRECTORY, arguments.cases,
+                            progress=progress)
+    print(f"reference suite written to {directory}")
+    return 0
+
+
+def _reference_verify(arguments):
+    from verification.reference_suite import DEFAULT_DIRECTORY, verify_suite
+
+    progress = None if arguments.quiet else (lambda text: print(text, file=sys.stderr))
+    outcomes = verify_suite(arguments.directory or DEFAULT_DIRECTORY, arguments.cases,
+                            progress=progress)
+    for outcome in outcomes:
+        print(f"{outcome['case']:20s} {'pass' if outcome['passed'] else 'FAIL'}  "
+              f"hash {'equal' if outcome['hash_equal'] else 'differs'}; "
+              f"{'within' if outcome['within_tolerance'] else 'OUTSIDE'} tolerance")
+        for error in outcome["comparison"].failed:
+            print(f"    {error.quantity}: {error.max_error:.3e} > {error.tolerance:.3e} {error.unit}")
+    return 0 if all(outcome["passed"] for outcome in outcomes) else 1
+
+
+def _compare(arguments):
+    from verification.reference_compare import (compare_path, compare_suite, parse_column_map,
+                                                summary_table, write_comparison)
+
+    column_map = parse_column_map(arguments.columns)
+    if arguments.case == "all":
+        comparisons = compare_suite(arguments.other, column_map)
+    else:
+        comparison = compare_path(arguments.case, arguments.other, column_map)
+        comparisons = {comparison.case: comparison}
+    for name, comparison in comparisons.items():
+        if len(comparisons) == 1:
+            print(comparison.markdown())
+        if arguments.out:
+            out = Path(arguments.out) / name if len(comparisons) > 1 else Path(arguments.out)
+            for path in write_comparison(out, comparison):
+                print(f"wrote {path}", file=sys.stderr)
+    if len(comparisons) > 1:
+        print(summary_table(comparisons))
+    return 0 if all(c.passed for c in comparisons.values()) else 1
 
 
 def _report(arguments):

@@ -1,0 +1,231 @@
+"""The reference suite for other implementations: building, verifying, comparing.
+
+The committed suite (``verification/reference_data``) is the object under
+test: ``halfcar reference verify`` must rebuild it, and ``halfcar compare``
+must pass what agrees with it and fail, naming the quantity, what does not.
+"""
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from galerkin import simulate
+from galerkin.cli import main
+from galerkin.output import write_csv
+from verification.reference_cases import CASES
+from verification.reference_compare import compare_case, compare_path, load_case
+from verification.reference_suite import (CASE_FILES, DEFAULT_DIRECTORY, QUANTITIES,
+                                          build_suite, verify_suite)
+
+
+@pytest.fixture(scope="module")
+def paper_case():
+    return load_case("paper")
+
+
+@pytest.fixture(scope="module")
+def paper_reference():
+    case = CASES["paper"]
+    return simulate(case.scenario(), **case.reference_options())
+
+
+def cli(capsys, *argv):
+    try:
+        status = main(list(argv))
+    except SystemExit as exit_:  # argparse's own errors
+        status = exit_.code
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def reference_history(case):
+    return {"time_s": case.times.copy(), **{k: v.copy() for k, v in case.histories.items()}}
+
+
+def test_committed_suite_has_every_case_and_stays_small():
+    assert sorted(p.name for p in DEFAULT_DIRECTORY.iterdir() if p.is_dir()) == sorted(CASES)
+    assert len(CASES) >= 8
+    size = sum(p.stat().st_size for p in DEFAULT_DIRECTORY.rglob("*") if p.is_file())
+    assert size < 20e6
+    for name in CASES:
+        assert all((DEFAULT_DIRECTORY / name / f).is_file() for f in CASE_FILES + ("case.json",))
+
+
+def test_verify_rebuilds_the_paper_case_bit_identically():
+    """The exact integrator is deterministic: same inputs, same bytes, same hash."""
+    (outcome,) = verify_suite(names=["paper"])
+    assert outcome["hash_equal"] and outcome["within_tolerance"] and outcome["passed"]
+
+
+def test_cli_verify_one_case(capsys):
+    status, out, _ = cli(capsys, "reference", "verify", "--case", "rigid-road", "--quiet")
+    assert status == 0 and "rigid-road" in out and "hash equal" in out
+
+
+def test_build_writes_the_set_as_a_unit_and_keeps_other_cases(tmp_path):
+    target = tmp_path / "suite"
+    build_suite(target, names=["rigid-road"])
+    build_suite(target, names=["paper"])
+    assert sorted(p.name for p in target.iterdir() if p.is_dir()) == ["paper", "rigid-road"]
+    index = json.loads((target / "suite.json").read_text())
+    assert set(index["cases"]) == {"paper", "rigid-road"}
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging left
+
+
+def test_own_output_passes_through_the_cli(tmp_path, capsys, paper_reference):
+    out = tmp_path / "run"
+    status, _, _ = cli(capsys, "simulate", "--out", str(out), "--quiet")
+    assert status == 0
+    status, text, _ = cli(capsys, "compare", "paper", str(out))
+    assert status == 0 and "PASSED" in text
+
+
+def test_paper_procedure_fails_exactly_as_its_error_and_the_tolerance_say(paper_case,
+                                                                         paper_reference):
+    """The paper's first-order procedure errs by about one step in the switch instants
+    (2.7e-5 s at dt = 1e-4 s, the report); the reference's tolerance is 1e-9 s."""
+    paper = simulate(CASES["paper"].scenario(), integrator="paper", modes=5, basis="odd")
+    comparison = compare_case(paper_case, paper.history_columns(),
+                              {"contact_loss_time_s": paper.contact_loss_time})
+    rows = {e.quantity: e for e in comparison.errors}
+    for wheel in ("left", "right"):
+        row = rows[f"{wheel} contact-loss time"]
+        error = abs(paper.contact_loss_time[wheel] - paper_reference.contact_loss_time[wheel])
+        assert row.max_error == pytest.approx(error, rel=1e-12, abs=1e-15)
+        tolerance = paper_case.tolerances["contact_loss_time_s"][wheel]
+        assert row.passed == (error <= tolerance) and not row.passed
+    assert not comparison.passed
+
+
+@pytest.mark.parametrize("perturbation, failing", [
+    ("scale left tyre force by 1 %", {"left_tyre_force_N", "peak left tyre force (value)"}),
+    ("flip the sign of the body roll", {"body_roll_rad"}),
+    ("swap left and right", {f"{w}_{q}" for w in ("left", "right")
+                             for q in ("verifying_value_N", "tyre_force_N")}),
+])
+def test_perturbed_histories_fail_naming_the_quantity(paper_case, perturbation, failing):
+    history = reference_history(paper_case)
+    if perturbation.startswith("scale"):
+        history["left_tyre_force_N"] *= 1.01
+    elif perturbation.startswith("flip"):
+        history["body_roll_rad"] *= -1.0
+    else:
+        for name in QUANTITIES:
+            if name.startswith("left_"):
+                right = "right_" + name[5:]
+                history[name], history[right] = history[right], history[name].copy()
+    comparison = compare_case(paper_case, history)
+    names = {e.quantity for e in comparison.failed}
+    assert failing <= names, names
+    if perturbation.startswith("scale"):
+        assert names == failing  # nothing else is blamed
+
+
+def test_switch_instants_shifted_by_a_millisecond_fail(paper_case):
+    events = json.loads((paper_case.directory / "events.json").read_text())
+    shifted = [dict(s, time_s=s["time_s"] + 1e-3) for s in events["switches"]]
+    comparison = compare_case(paper_case, events={"switches": shifted})
+    assert {e.quantity for e in comparison.failed} == {"left switch instants",
+                                                        "right switch instants"}
+    unshifted = compare_case(paper_case, events={"switches": events["switches"]})
+    assert unshifted.passed
+
+
+def test_summary_json_and_a_column_map(tmp_path, capsys, paper_case):
+    """Our summary.json gives the switches through its separation intervals; foreign
+    column names are mapped."""
+    out = tmp_path / "run"
+    assert cli(capsys, "simulate", "--out", str(out), "--quiet")[0] == 0
+    status, text, _ = cli(capsys, "compare", "paper", str(out / "summary.json"))
+    assert status == 0 and "left switch instants" in text
+    history = reference_history(paper_case)
+    renamed = {"t": history["time_s"], "zb": history["body_bounce_m"]}
+    write_csv(tmp_path / "theirs.csv", renamed)
+    status, text, _ = cli(capsys, "compare", "paper", str(tmp_path / "theirs.csv"),
+                          "--columns", "t=time_s,zb=body_bounce_m", "--out",
+                          str(tmp_path / "cmp"))
+    assert status == 0 and "`body_bounce_m`" in text
+    assert json.loads((tmp_path / "cmp" / "comparison.json").read_text())["passed"] is True
+
+
+def test_failing_history_gets_an_overlay_figure(tmp_path, capsys, paper_case):
+    history = reference_history(paper_case)
+    history["axle_roll_rad"] = history["axle_roll_rad"] + 1e-6
+    write_csv(tmp_path / "theirs.csv", history)
+    status, _, _ = cli(capsys, "compare", "paper", str(tmp_path / "theirs.csv"), "--out",
+                       str(tmp_path / "cmp"))
+    assert status == 1
+    assert (tmp_path / "cmp" / "overlay_axle_roll_rad.png").is_file()
+    assert not (tmp_path / "cmp" / "overlay_body_roll_rad.png").exists()
+
+
+def test_whole_suite_directory(tmp_path, capsys):
+    for name in ("paper", "rigid-road"):
+        case = load_case(name)
+        (tmp_path / name).mkdir()
+        write_csv(tmp_path / name / "history.csv", reference_history(case))
+    history = reference_history(load_case("rigid-road"))
+    history["body_bounce_m"] = history["body_bounce_m"] + 1e-3
+    write_csv(tmp_path / "rigid-road" / "history.csv", history)
+    status, text, _ = cli(capsys, "compare", "all", str(tmp_path))
+    assert status == 1
+    lines = {line.split("|")[1].strip(): line for line in text.splitlines() if "`" in line}
+    assert "pass" in lines["`paper`"] and "FAIL" in lines["`rigid-road`"]
+    assert "body_bounce_m" in lines["`rigid-road`"]
+
+
+def _write(path, text):
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize("kind, message", [
+    ("missing time", "time_s"), ("unknown column", "closest"), ("nan", "finite"),
+    ("time not increasing", "strictly increasing"), ("short range", "covering"),
+    ("empty", "header row"), ("wrong type", ".csv or .json"), ("binary", "binary"),
+    ("no quantity", "at least one"),
+])
+def test_malformed_input_exits_2_with_a_clear_message(tmp_path, capsys, paper_case, kind,
+                                                      message):
+    history = reference_history(paper_case)
+    path = tmp_path / "theirs.csv"
+    if kind == "missing time":
+        write_csv(path, {"body_bounce_m": history["body_bounce_m"]})
+    elif kind == "unknown column":
+        write_csv(path, {"time_s": history["time_s"], "body_bounce": history["body_bounce_m"]})
+    elif kind == "nan":
+        history["body_roll_rad"][7] = np.nan
+        write_csv(path, history)
+    elif kind == "time not increasing":
+        history["time_s"][9] = history["time_s"][8]
+        write_csv(path, history)
+    elif kind == "short range":
+        write_csv(path, {k: v[: v.size // 2] for k, v in history.items()})
+    elif kind == "empty":
+        _write(path, "")
+    elif kind == "wrong type":
+        path = _write(tmp_path / "theirs.txt", "time_s\n0\n")
+    elif kind == "binary":
+        path = tmp_path / "theirs.csv"
+        path.write_bytes(bytes(range(256)))
+    else:
+        write_csv(path, {"time_s": history["time_s"],
+                         "left_contact_length_m": np.zeros_like(history["time_s"])})
+    status, out, err = cli(capsys, "compare", "paper", str(path))
+    assert status == 2, err
+    assert message in err and "Traceback" not in err and out == ""
+
+
+def test_unknown_case_exits_2(tmp_path, capsys):
+    status, _, err = cli(capsys, "compare", "no-such-case", str(tmp_path))
+    assert status == 2 and "paper" in err
+
+
+def test_copied_case_directory_is_accepted(tmp_path, paper_case):
+    copy = tmp_path / "paper-copy"
+    shutil.copytree(paper_case.directory, copy)
+    history = reference_history(paper_case)
+    write_csv(tmp_path / "theirs.csv", history)
+    assert compare_path(copy, tmp_path / "theirs.csv").passed

@@ -1,0 +1,430 @@
+"""Build and verify the reference suite: certified histories, events and tolerances.
+
+``halfcar reference build [--out DIR]`` writes one directory per case of
+:data:`verification.reference_cases.CASES`, and ``halfcar reference verify``
+rebuilds them and checks that the committed suite still matches. The file
+layout, columns, units and the derivation of the tolerances are written into
+the suite's ``FORMAT.md`` by :func:`format_text`, from the constants below,
+so the description cannot drift from the code.
+
+Tolerances. For every quantity ``q`` of a case, the uncertainty ``u_q`` is the
+largest difference between the reference run and its companion runs
+(:meth:`~verification.reference_cases.ReferenceCase.companion_options`) over
+the full output grid. The tolerance is ``SAFETY_FACTOR * u_q + floor_q`` with
+the round-off floor ``floor_q = ROUNDOFF_FLOOR * max |q|``: an allowance for
+the round-off that any double-precision implementation accumulates over the
+run's 5e4 steps, far above the reference's own (about 1e-13 relative). A
+switch instant's floor is the verifying value's floor divided by the
+verifying value's slope there (the root's sensitivity), a contact-loss time's
+tolerance the sum of its intervals' end tolerances, a peak instant's one
+reference sample spacing.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from galerkin import __version__, simulate
+from galerkin.errors import ParameterError
+from galerkin.output import write_text
+from galerkin.road_profile import WHEELS
+
+from .reference_cases import CASES
+
+SUITE_VERSION = 1
+"""Version of the suite's format and case set; bumped when either changes."""
+
+SAFETY_FACTOR = 3.0
+"""Multiplies the measured uncertainty (as the three of a two-grid GCI)."""
+
+ROUNDOFF_FLOOR = 1e-9
+"""Round-off floor of a tolerance, relative to the quantity's largest magnitude."""
+
+OUTPUT_SPACING = 2e-3
+"""Spacing of the stored reference histories, s (every 20th output sample)."""
+
+QUANTITIES = {
+    "body_bounce_m": "m", "body_roll_rad": "rad", "axle_bounce_m": "m", "axle_roll_rad": "rad",
+    "left_verifying_value_N": "N", "right_verifying_value_N": "N",
+    "left_tyre_force_N": "N", "right_tyre_force_N": "N",
+    "left_road_deflection_m": "m", "right_road_deflection_m": "m",
+}
+"""Reference history columns (as ``halfcar simulate --out`` names them in history.csv)."""
+
+PEAKS = {"body_bounce_acceleration_m_per_s2": "peak |body vertical acceleration|",
+         "left_tyre_force_N": "peak left tyre force", "right_tyre_force_N": "peak right tyre force"}
+
+CASE_FILES = ("scenario.json", "history.csv", "events.json", "tolerances.json")
+"""Data files of a case; ``case.json`` (metadata and hashes) is written last."""
+
+DEFAULT_DIRECTORY = Path(__file__).resolve().parent / "reference_data"
+"""Where the committed suite lives (installed with the package)."""
+
+
+# ---------------------------------------------------------------------------
+# one case
+# ---------------------------------------------------------------------------
+def _histories(result, names=QUANTITIES):
+    columns = result.history_columns()
+    return {name: np.asarray(columns[name], dtype=float) for name in names}
+
+
+def _switch_times(result):
+    """Switch instants per wheel, s, in time order."""
+    return [[s.time for s in result.switches if s.wheel == j] for j in range(2)]
+
+
+def _verifying_slope(result, wheel, instant):
+    """``|dQbar/dt|`` of ``wheel`` near ``instant`` (N/s), by central difference."""
+    times, values = result.times, result.verifying_values[:, wheel]
+    k = int(np.clip(np.searchsorted(times, instant), 1, times.size - 2))
+    return abs(values[k + 1] - values[k - 1]) / (times[k + 1] - times[k - 1])
+
+
+def away_from_kinks(times, kink_times):
+    """Mask of the instants that are not road-slope kinks (where histories are one-sided).
+
+    At a kink the road rate jumps, and with it the verifying value, the tyre
+    force and the accelerations; a sample there holds the right limit here,
+    and may legitimately hold the left limit or a mean elsewhere.
+    """
+    mask = np.ones(np.shape(times), dtype=bool)
+    for kink in kink_times:
+        mask &= np.abs(np.asarray(times) - kink) > 1e-9 * max(1.0, abs(kink))
+    return mask
+
+
+def stored_peaks(times, columns, kink_times):
+    """Peaks of ``|q|`` over the instants ``times`` that are not road kinks.
+
+    The suite's peaks are taken on its stored grid (and ``halfcar compare``
+    takes OTHER's on the same grid, after interpolation), so that a peak does
+    not depend on either side's output spacing.
+    """
+    keep = away_from_kinks(times, kink_times)
+    peaks = {}
+    for name in columns:
+        magnitude = np.where(keep, np.abs(columns[name]), 0.0)
+        k = int(np.argmax(magnitude))
+        peaks[name] = {"value": float(magnitude[k]), "time_s": float(times[k])}
+    return peaks
+
+
+def _stride(result):
+    return int(round(OUTPUT_SPACING / result.scenario.run.time_step))
+
+
+def _peaks(result):
+    columns = result.history_columns()
+    stride = _stride(result)
+    return stored_peaks(result.times[::stride], {n: columns[n][::stride] for n in PEAKS},
+                        result.scenario.profile.kink_times())
+
+
+def _uncertainties(case, reference):
+    """Largest reference-companion differences: histories, switches, peaks."""
+    names = dict.fromkeys([*QUANTITIES, *PEAKS])
+    histories, switches = _histories(reference, names), _switch_times(reference)
+    by_label = {}
+    for label, options in case.companion_options(reference.integrator["substeps"]).items():
+        companion = simulate(case.scenario(), **options)
+        other = _histories(companion, names)
+        other_switches = _switch_times(companion)
+        if [len(s) for s in other_switches] != [len(s) for s in switches]:
+            raise RuntimeError(f"case {case.name!r}: the {label} companion has "
+                               f"{[len(s) for s in other_switches]} switches per wheel, the "
+                               f"reference {[len(s) for s in switches]}: not certifiable")
+        by_label[label] = {
+            "histories": {name: float(np.max(np.abs(histories[name] - other[name])))
+                          for name in names},
+            "switch_times_s": [float(np.max(np.abs(np.subtract(a, b)), initial=0.0))
+                               for a, b in zip(switches, other_switches)],
+        }
+    return by_label
+
+
+def case_tolerances(case, reference):
+    """Tolerances of every quantity of ``case`` (see the module docstring)."""
+    histories = _histories(reference)
+    measured = _uncertainties(case, reference)
+    history_tolerances = {}
+    for name, unit in QUANTITIES.items():
+        uncertainty = max(entry["histories"][name] for entry in measured.values())
+        floor = ROUNDOFF_FLOOR * float(np.max(np.abs(histories[name])))
+        history_tolerances[name] = {"tolerance": SAFETY_FACTOR * uncertainty + floor,
+                                    "uncertainty": uncertainty, "floor": floor, "unit": unit}
+    switch_tolerances = []
+    for j, wheel in enumerate(WHEELS):
+        uncertainty = max(entry["switch_times_s"][j] for entry in measured.values())
+        floor_value = history_tolerances[f"{wheel}_verifying_value_N"]["floor"]
+        switch_tolerances.append([
+            SAFETY_FACTOR * uncertainty + floor_value / max(
+                _verifying_slope(reference, j, switch.time), 1e-300)
+            for switch in reference.switches if switch.wheel == j])
+    loss_tolerances = {}
+    for j, wheel in enumerate(WHEELS):
+        ends = switch_tolerances[j]
+        loss_tolerances[wheel] = float(sum(ends))
+    peaks = _peaks(reference)
+    peak_tolerances = {}
+    for name in PEAKS:
+        uncertainty = max(entry["histories"][name] for entry in measured.values())
+        peak_tolerances[name] = {
+            "value": SAFETY_FACTOR * uncertainty + ROUNDOFF_FLOOR * peaks[name]["value"],
+            "time_s": OUTPUT_SPACING}
+    return {"histories": history_tolerances,
+            "switch_time_s": {wheel: switch_tolerances[j] for j, wheel in enumerate(WHEELS)},
+            "contact_loss_time_s": loss_tolerances, "peaks": peak_tolerances,
+            "uncertainty_by_companion": measured,
+            "derivation": {"safety_factor": SAFETY_FACTOR, "roundoff_floor": ROUNDOFF_FLOOR}}
+
+
+def _csv_text(columns):
+    names = list(columns)
+    rows = np.column_stack([columns[name] for name in names])
+    lines = [",".join(names)]
+    lines.extend(",".join(repr(float(value)) for value in row) for row in rows)
+    return "\n".join(lines) + "\n"
+
+
+def _events(result):
+    return {
+        "switches": [{"time_s": s.time, "wheel": WHEELS[s.wheel], "contact": s.contact}
+                     for s in result.switches],
+        "separation_intervals_s": {WHEELS[j]: [[float(a), float(b)] for a, b in intervals]
+                                   for j, intervals in enumerate(result.separation_intervals)},
+        "contact_loss_time_s": result.contact_loss_time,
+        "peaks": _peaks(result),
+        "road_kink_times_s": [float(t) for t in result.scenario.profile.kink_times()
+                              if t <= result.times[-1]],
+    }
+
+
+def scenario_record(case, scenario):
+    """JSON-ready record of the case's scenario and model settings."""
+    return {"case": case.name, "parameters": scenario.parameters(),
+            "road_model": {"name": case.road, **case.road_options},
+            "separation": case.separation, "tyre_reading": case.tyre_reading}
+
+
+def case_files(case):
+    """Run the case and its companions; return ``{file name: text}`` of its data files."""
+    scenario = case.scenario()
+    reference = simulate(scenario, **case.reference_options())
+    stride = _stride(reference)
+    histories = _histories(reference)
+    columns = {"time_s": reference.times[::stride]}
+    columns.update({name: values[::stride] for name, values in histories.items()})
+    tolerances = case_tolerances(case, reference)
+    return {
+        "scenario.json": json.dumps(scenario_record(case, scenario), indent=2) + "\n",
+        "history.csv": _csv_text(columns),
+        "events.json": json.dumps(_events(reference), indent=2) + "\n",
+        "tolerances.json": json.dumps(tolerances, indent=2) + "\n",
+    }, reference
+
+
+def content_hash(files):
+    """SHA-256 over the data files' names and bytes, in :data:`CASE_FILES` order."""
+    digest = hashlib.sha256()
+    for name in CASE_FILES:
+        digest.update(name.encode())
+        digest.update(files[name].encode())
+    return digest.hexdigest()
+
+
+def git_revision():
+    """The checkout's git revision, or ``"unknown"`` outside a checkout."""
+    try:
+        return subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).parent,
+                              capture_output=True, text=True, check=True,
+                              timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def case_metadata(case, files, reference):
+    """``case.json``: what the case is, how it was made, and its content hash."""
+    return {
+        "suite_version": SUITE_VERSION, "case": case.name, "title": case.title,
+        "description": case.description, "target": case.target,
+        "software": {"name": "halfcar", "version": __version__, "git_revision": git_revision()},
+        "reference": {"integrator": reference.integrator, "road": reference.road.describe(),
+                      "output_spacing_s": OUTPUT_SPACING},
+        "files": {name: hashlib.sha256(files[name].encode()).hexdigest() for name in CASE_FILES},
+        "content_hash": content_hash(files),
+    }
+
+
+# ---------------------------------------------------------------------------
+# the suite
+# ---------------------------------------------------------------------------
+def _check_names(names):
+    names = list(CASES) if names is None else list(names)
+    for name in names:
+        if name not in CASES:
+            raise ParameterError("case", name, "one of " + ", ".join(CASES))
+    return names
+
+
+def build_suite(directory=DEFAULT_DIRECTORY, names=None, progress=None):
+    """Build the suite (all cases, or ``names``) into ``directory``, as one unit.
+
+    The cases are written into a temporary sibling directory, which then
+    replaces ``directory`` (a rename), so an interrupted build never leaves a
+    mixed suite. Building only some cases keeps the others already there.
+
+    Returns
+    -------
+    Path
+        ``directory``.
+    """
+    names = _check_names(names)
+    directory = Path(directory)
+    if directory.exists() and not directory.is_dir():
+        raise ParameterError("--out", str(directory), "a directory (this is a file)")
+    directory.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{directory.name}.", dir=directory.parent))
+    try:
+        if directory.is_dir():  # keep the cases not rebuilt
+            for entry in directory.iterdir():
+                if entry.is_dir() and entry.name in CASES and entry.name not in names:
+                    shutil.copytree(entry, staging / entry.name)
+        for index, name in enumerate(names, 1):
+            if progress:
+                progress(f"[{index}/{len(names)}] {name}")
+            case = CASES[name]
+            files, reference = case_files(case)
+            (staging / name).mkdir()
+            for file_name, text in files.items():
+                (staging / name / file_name).write_text(text)
+            metadata = case_metadata(case, files, reference)
+            (staging / name / "case.json").write_text(json.dumps(metadata, indent=2) + "\n")
+        present = sorted(p.name for p in staging.iterdir() if p.is_dir())
+        (staging / "FORMAT.md").write_text(format_text())
+        (staging / "suite.json").write_text(json.dumps(
+            {"suite_version": SUITE_VERSION,
+             "cases": {n: json.loads((staging / n / "case.json").read_text())["content_hash"]
+                       for n in present}}, indent=2) + "\n")
+        for path in staging.rglob("*"):
+            os.chmod(path, 0o755 if path.is_dir() else 0o644)
+        os.chmod(staging, 0o755)
+        backup = None
+        if directory.exists():
+            backup = directory.with_name(f".{directory.name}.old")
+            if backup.exists():
+                shutil.rmtree(backup)
+            directory.rename(backup)
+        staging.rename(directory)
+        if backup is not None:
+            shutil.rmtree(backup)
+    finally:
+        if staging.exists():
+            shutil.rmtree(staging)
+    return directory
+
+
+def verify_suite(directory=DEFAULT_DIRECTORY, names=None, progress=None):
+    """Rebuild cases and compare them with the committed suite in ``directory``.
+
+    Returns
+    -------
+    list of dict
+        Per case: ``case``, ``hash_equal`` (bit-identical data files),
+        ``within_tolerance`` (every rebuilt history, switch instant and
+        contact-loss time within the committed tolerance) and ``passed``.
+    """
+    from .reference_compare import compare_case, load_case
+
+    names = _check_names(names)
+    outcomes = []
+    for name in names:
+        committed = load_case(Path(directory) / name)
+        if progress:
+            progress(f"verify {name}")
+        files, reference = case_files(CASES[name])
+        comparison = compare_case(committed, history=reference.history_columns(),
+                                  events=_events(reference))
+        hash_equal = content_hash(files) == committed.metadata["content_hash"]
+        outcomes.append({"case": name, "hash_equal": hash_equal,
+                         "within_tolerance": comparison.passed,
+                         "passed": comparison.passed, "comparison": comparison})
+    return outcomes
+
+
+def format_text():
+    """The suite's FORMAT.md, generated from this module's constants."""
+    quantity_rows = "\n".join(f"| `{name}` | {unit} |" for name, unit in QUANTITIES.items())
+    case_rows = "\n".join(f"| `{c.name}` | {c.target} | {c.title} |" for c in CASES.values())
+    return f"""# halfcar reference suite, format version {SUITE_VERSION}
+
+Certified solutions of the roll-plane half-car on a deformable road, for testing other
+implementations (`halfcar compare CASE OTHER`). Generated by `halfcar reference build`;
+`halfcar reference verify` rebuilds it and checks it. Do not edit by hand.
+
+## Cases
+
+| case | certifies | what |
+|---|---|---|
+{case_rows}
+
+A *discrete* case certifies the discretised model it names (road model and options in
+`scenario.json`); its uncertainty is the time integration only. A *continuous* case
+certifies the road beam itself: its uncertainty adds the truncation of the sine basis.
+
+## Files of a case
+
+* `scenario.json` - every parameter as `section.field` (SI units: m, kg, kg m^2, N/m,
+  N s/m, Pa, s; `profile.speed` in m/s), the road model and its options, `separation`,
+  `tyre_reading`.
+* `history.csv` - the reference histories every {OUTPUT_SPACING:g} s from t = 0; the first
+  column `time_s`, then:
+
+| column | unit |
+|---|---|
+{quantity_rows}
+
+* `events.json` - `switches` (every contact change: `time_s`, `wheel`, `contact` = state
+  after it, 1 contact, 0 separated), `separation_intervals_s` per wheel, `contact_loss_time_s`
+  (the sum of a wheel's separation intervals), `peaks` (value and instant, over the instants
+  that are not road kinks, on the stored grid), `road_kink_times_s` (where the road rate jumps).
+
+At a road kink the verifying value, the tyre force and the accelerations jump; the stored
+sample there is the right limit. `halfcar compare` leaves the kink instants out of the
+history and peak comparisons, since an implementation may legitimately store either limit.
+* `tolerances.json` - the tolerance of every quantity and how it was derived.
+* `case.json` - the case, the software version and git revision that built it, the
+  reference integrator's settings, the SHA-256 of each data file and `content_hash`
+  (SHA-256 over the data files' names and bytes in the order above).
+
+## Sign conventions and wheel indexing
+
+Displacements are positive up, measured from the undeformed springs and road; roll is
+positive when the right side (larger `y`) goes up. `left` is wheel 1 of the paper, at
+`y = L/2 - b` across the road; `right` is wheel 2, at `y = L/2 + b`. The verifying value is
+`Qbar = k_L dz + c_L dz'` with the tyre deflection `dz` (positive when compressed); the
+tyre force is `max(0, Qbar)` with separation and `Qbar` without; the road deflection is
+the beam's deflection as the tyre reads it (positive up). The full model: `docs/model.md`.
+
+## Tolerances
+
+For every quantity the uncertainty `u` is the largest difference over the full output
+grid (every `run.time_step`) between the reference (the exact `event` integrator) and its
+companion runs: the internal step halved, and for a continuous case the sine basis of half
+the size. The tolerance is `{SAFETY_FACTOR:g} u + floor`, with the round-off floor
+`{ROUNDOFF_FLOOR:g} max |q|`. A switch instant's floor is the verifying value's floor over
+the verifying value's slope at the switch; a contact-loss time's tolerance is the sum of
+its switch tolerances; a peak instant's tolerance is one stored sample spacing.
+
+`halfcar compare` interpolates the other implementation's histories linearly in time onto
+the stored grid (exact where the other grid contains the stored instants) and reports per
+quantity the largest and RMS errors against the tolerance.
+"""
