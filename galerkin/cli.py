@@ -120,6 +120,7 @@ def build_parser():
     rep.add_argument("--quiet", action="store_true", help="no progress on stderr")
     rep.set_defaults(handler=_report)
     _add_reference_commands(commands)
+    _add_sweep_command(commands)
     return parser
 
 
@@ -152,6 +153,97 @@ def _add_reference_commands(commands):
     cmp_.add_argument("--out", metavar="DIR", default=None,
                       help="write comparison.md, comparison.json and overlay figures here")
     cmp_.set_defaults(handler=_compare)
+
+
+def _add_sweep_command(commands):
+    """``halfcar sweep``: a parameter study from a TOML specification or options."""
+    sweep = commands.add_parser(
+        "sweep", help="a parameter study: many runs over a design, summary rows, plots, "
+                      "sensitivity indices (galerkin.sweep)")
+    sweep.add_argument("spec", nargs="?", metavar="SPEC", help="TOML specification "
+                       "(see galerkin/sweep/spec.py); options below override it")
+    sweep.add_argument("--vary", action="append", default=[], type=_assignment,
+                       metavar="NAME=RANGE", help="LOW:HIGH, LOW:HIGH:COUNT or V1,V2,... "
+                       "(repeatable), e.g. speed=2:30:57")
+    sweep.add_argument("--design", default=None, help="grid, random, latin, sobol or morris")
+    sweep.add_argument("--samples", type=int, default=None, help="points or base samples")
+    sweep.add_argument("--seed", type=int, default=None)
+    sweep.add_argument("--base", default=None, help="named base scenario (default: paper)")
+    sweep.add_argument("--set", dest="assignments", action="append", default=[],
+                       type=_assignment, metavar="NAME=VALUE",
+                       help="scenario change common to every run (repeatable)")
+    sweep.add_argument("--option", dest="options", action="append", default=[],
+                       type=_assignment, metavar="NAME=VALUE",
+                       help="simulate option for every run, e.g. basis=full (repeatable)")
+    sweep.add_argument("--out", required=True, metavar="DIR",
+                       help="results directory (resumed when it holds this same sweep)")
+    sweep.add_argument("--workers", type=int, default=None,
+                       help="local worker processes (default: the available cores)")
+    sweep.add_argument("--dask", default=None, metavar="ADDRESS",
+                       help="run on this Dask distributed scheduler (extra [dask])")
+    sweep.add_argument("--analyse", action="store_true",
+                       help="Sobol (design sobol) or Morris (design morris) indices")
+    sweep.add_argument("--quiet", action="store_true", help="no progress bar")
+    sweep.set_defaults(handler=_sweep)
+
+
+def _option_value(text):
+    """``"5"`` -> 5, ``"0.9"`` -> 0.9, ``"true"`` -> True, else the text."""
+    lowered = text.lower()
+    if lowered in ("true", "false"):
+        return lowered == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            continue
+    return text
+
+
+def sweep_spec_from_arguments(arguments):
+    """The sweep specification of the command line (file, then options on top)."""
+    from .sweep import SweepSpec
+    from .sweep.spec import parameter
+
+    spec = SweepSpec.from_file(arguments.spec) if arguments.spec else None
+    changes = {}
+    for field_name in ("design", "samples", "seed", "base"):
+        if getattr(arguments, field_name) is not None:
+            changes[field_name] = getattr(arguments, field_name)
+    varied = tuple(parameter(name, value) for name, value in arguments.vary)
+    if spec is None:
+        if not varied:
+            raise ParameterError("--vary", None, "at least one NAME=RANGE, or a SPEC file")
+        spec = SweepSpec(parameters=varied, **changes)
+    else:
+        kept = tuple(p for p in spec.parameters if p.name not in {v.name for v in varied})
+        spec = spec.with_changes(parameters=kept + varied, **changes)
+    if arguments.assignments or arguments.options:
+        spec = spec.with_changes(
+            changes={**spec.changes, **dict(arguments.assignments)},
+            options={**spec.options, **{k: _option_value(v) for k, v in arguments.options}})
+    return spec
+
+
+def _sweep(arguments):
+    import time
+
+    from .sweep import run_sweep
+    from .sweep.execute import write_sweep_outputs
+
+    spec = sweep_spec_from_arguments(arguments)
+    started = time.perf_counter()
+    rows = run_sweep(spec, arguments.out, workers=arguments.workers, dask=arguments.dask,
+                     quiet=arguments.quiet)
+    seconds = time.perf_counter() - started
+    for path in write_sweep_outputs(arguments.out, spec, rows, analyse=arguments.analyse):
+        print(f"wrote {path}", file=sys.stderr)
+    failed = [row for row in rows if row["status"] != "ok"]
+    print(f"{len(rows)} runs ({len(failed)} failed) in {arguments.out}/results.csv and "
+          f"results.parquet; {seconds:.1f} s this time")
+    for row in failed[:5]:
+        print(f"  run {row['run']}: {row['error']}")
+    return 0
 
 
 def _reference_build(arguments):

@@ -1,0 +1,130 @@
+"""What a sweep shows: sensitivity indices (SALib) and plots.
+
+Sobol indices (first order ``S1`` and total order ``ST``, with bootstrap
+confidence intervals; Sobol 2001, Saltelli et al. 2010) need the ``sobol``
+design; Morris screening (``mu*``, the mean absolute elementary effect, and
+``sigma``; Morris 1991, Campolongo et al. 2007) the ``morris`` design. Both
+measure in the unit hypercube, i.e. per full range of each parameter, so the
+indices say which parameter *over its stated range* matters most.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import ParameterError
+from .designs import design_points, salib_problem
+
+ANALYSED = ("left_contact_loss_time_s", "right_contact_loss_time_s",
+            "left_peak_tyre_force_N", "right_peak_tyre_force_N")
+"""Outputs whose sensitivity is analysed."""
+
+
+def sensitivity(spec, rows):
+    """Sensitivity indices of :data:`ANALYSED` to the varied parameters.
+
+    Returns
+    -------
+    dict
+        ``{output: {parameter: {index: value, ...}}}`` with ``S1, S1_conf, ST,
+        ST_conf`` (sobol) or ``mu_star, mu_star_conf, sigma`` (morris).
+
+    Raises
+    ------
+    ParameterError
+        Not a sobol or morris design, runs missing or failed (the estimators
+        need every run of the design).
+    """
+    if spec.design not in ("sobol", "morris"):
+        raise ParameterError("design", spec.design, "'sobol' or 'morris' for --analyse")
+    points = design_points(spec)
+    by_run = {row["run"]: row for row in rows}
+    failed = [run for run in range(len(points.values))
+              if run not in by_run or by_run[run]["status"] != "ok"]
+    if failed:
+        raise ParameterError("runs", f"{len(failed)} missing or failed (first: run {failed[0]})",
+                             "every run of the design finished: the estimators need them all")
+    problem = salib_problem(spec)
+    indices = {}
+    for output in ANALYSED:
+        values = np.array([by_run[run][output] for run in range(len(points.values))])
+        if spec.design == "sobol":
+            from SALib.analyze import sobol
+
+            result = sobol.analyze(problem, values, calc_second_order=False, seed=spec.seed)
+            keys = ("S1", "S1_conf", "ST", "ST_conf")
+        else:
+            from SALib.analyze import morris
+
+            result = morris.analyze(problem, points.unit, values, num_levels=4, seed=spec.seed)
+            keys = ("mu_star", "mu_star_conf", "sigma")
+        indices[output] = {name: {key: _number(result[key][i]) for key in keys}
+                           for i, name in enumerate(problem["names"])}
+    return indices
+
+
+def _number(value):
+    value = float(value)
+    return value if math.isfinite(value) else math.nan
+
+
+def draw_sensitivity(figure, spec, indices):
+    """Bars of the indices per output and parameter, with confidence intervals."""
+    first, second = (("S1", "ST") if spec.design == "sobol" else ("mu_star", "sigma"))
+    axes = figure.subplots(1, len(indices), sharey=spec.design == "sobol", squeeze=False)[0]
+    names = [p.name for p in spec.parameters]
+    positions = np.arange(len(names))
+    for ax, (output, by_parameter) in zip(axes, indices.items()):
+        for offset, key in ((-0.2, first), (0.2, second)):
+            heights = [by_parameter[n][key] for n in names]
+            errors = [by_parameter[n].get(f"{key}_conf", 0.0) for n in names]
+            ax.bar(positions + offset, heights, 0.4, yerr=errors, label=key, capsize=2)
+        ax.set_xticks(positions, names, rotation=60, ha="right", fontsize=7)
+        ax.set_title(output.replace("_", " "), fontsize=8)
+    axes[0].legend(fontsize=7)
+    figure.tight_layout()
+
+
+def draw_one_parameter(figure, spec, rows):
+    """Each summary quantity against the one varied parameter, both wheels."""
+    (parameter,) = spec.parameters
+    ok = [row for row in rows if row["status"] == "ok"]
+    order = np.argsort([row[parameter.name] for row in ok])
+    x = np.array([ok[k][parameter.name] for k in order])
+    panels = (("contact_loss_time_s", "contact-loss time, s"),
+              ("separations", "separation intervals"),
+              ("peak_tyre_force_N", "peak tyre force, N"))
+    axes = figure.subplots(len(panels), 1, sharex=True)
+    for ax, (suffix, label) in zip(axes, panels):
+        for wheel in ("left", "right"):
+            ax.plot(x, [ok[k][f"{wheel}_{suffix}"] for k in order], "o-", ms=3, label=wheel)
+        ax.set_ylabel(label, fontsize=8)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel(parameter.name)
+    figure.tight_layout()
+
+
+def draw_map(figure, spec, rows):
+    """Maps of the contact-loss time over two grid parameters, with the separation boundary."""
+    first, second = spec.parameters
+    xs = sorted({row[first.name] for row in rows})
+    ys = sorted({row[second.name] for row in rows})
+    axes = figure.subplots(1, 2, sharey=True)
+    for ax, wheel in zip(axes, ("left", "right")):
+        grid = np.full((len(ys), len(xs)), np.nan)
+        for row in rows:
+            if row["status"] == "ok":
+                grid[ys.index(row[second.name]), xs.index(row[first.name])] = \
+                    row[f"{wheel}_contact_loss_time_s"]
+        mesh = ax.contourf(xs, ys, grid, levels=12, cmap="viridis")
+        if np.nanmax(grid) > 0.0 > np.nanmin(grid) - 1.0 and np.any(grid == 0.0):
+            # the boundary of separation: between zero and positive contact-loss time
+            ax.contour(xs, ys, (grid > 0.0).astype(float), levels=[0.5], colors="w",
+                       linewidths=1.5)
+        figure.colorbar(mesh, ax=ax, label=f"{wheel} contact-loss time, s")
+        ax.set_xlabel(first.name)
+        ax.set_title(f"{wheel} wheel (white: separation boundary)", fontsize=9)
+    axes[0].set_ylabel(second.name)
+    figure.tight_layout()

@@ -1,0 +1,91 @@
+"""Sampling designs: where in parameter space the runs of a sweep go.
+
+Every design draws in the unit hypercube and maps each coordinate to its
+parameter's range (:meth:`Parameter.value <galerkin.sweep.spec.Parameter.value>`:
+linear, rounded for integer options, nearest listed value for ``values``):
+
+``grid``
+    the full tensor grid of every parameter's grid values;
+``random``
+    independent uniform draws (``numpy.random.default_rng(seed)``);
+``latin``
+    a Latin hypercube (``scipy.stats.qmc.LatinHypercube``, McKay et al. 1979);
+``sobol``
+    Saltelli's extension of the Sobol sequence (SALib ``sample.sobol``; Saltelli
+    2002, Saltelli et al. 2010), ``samples (D + 2)`` runs, for first- and
+    total-order Sobol indices;
+``morris``
+    Morris trajectories on a 4-level grid (SALib ``sample.morris``; Morris 1991,
+    Campolongo et al. 2007), ``samples (D + 1)`` runs, for elementary effects.
+
+>>> from galerkin.sweep.spec import SweepSpec
+>>> spec = SweepSpec.from_text('design = "latin"\\nsamples = 4\\n[vary]\\nspeed = [2.0, 4.0]')
+>>> design_points(spec).unit.shape
+(4, 1)
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class DesignPoints:
+    """The runs of a design.
+
+    Attributes
+    ----------
+    unit : ndarray, shape (runs, D)
+        Coordinates in the unit hypercube (what the sensitivity analysis uses).
+    values : list of dict
+        Per run, ``{parameter name: value}`` as the run receives it.
+    """
+
+    unit: np.ndarray
+    values: list
+
+
+def salib_problem(spec):
+    """The SALib problem of ``spec``: every parameter on [0, 1] of its range."""
+    return {"num_vars": len(spec.parameters), "names": [p.name for p in spec.parameters],
+            "bounds": [[0.0, 1.0]] * len(spec.parameters)}
+
+
+def _unit_points(spec):
+    dimension = len(spec.parameters)
+    if spec.design == "random":
+        return np.random.default_rng(spec.seed).random((spec.samples, dimension))
+    if spec.design == "latin":
+        from scipy.stats import qmc
+
+        return qmc.LatinHypercube(d=dimension, seed=spec.seed).random(spec.samples)
+    from SALib.sample import morris, sobol
+
+    problem = salib_problem(spec)
+    if spec.design == "sobol":
+        return sobol.sample(problem, spec.samples, calc_second_order=False, seed=spec.seed)
+    return morris.sample(problem, spec.samples, num_levels=4, seed=spec.seed)
+
+
+def _grid_points(spec):
+    """The tensor grid: values exactly as each parameter's grid gives them."""
+    grids = [parameter.grid() for parameter in spec.parameters]
+    rows = list(itertools.product(*grids))
+    unit = np.array([[(value - p.low) / (p.high - p.low) if p.high > p.low else 0.0
+                      for value, p in zip(row, spec.parameters)] for row in rows])
+    values = [{p.name: int(round(value)) if p.integer else float(value)
+               for value, p in zip(row, spec.parameters)} for row in rows]
+    return DesignPoints(unit=unit, values=values)
+
+
+def design_points(spec):
+    """The runs of ``spec``'s design, in a fixed order (the run index)."""
+    if spec.design == "grid":
+        return _grid_points(spec)
+    unit = _unit_points(spec)
+    values = [{p.name: p.value(float(coordinate)) for p, coordinate in zip(spec.parameters, row)}
+              for row in unit]
+    return DesignPoints(unit=unit, values=values)

@@ -1,0 +1,263 @@
+"""What a sweep varies, over which design, on top of which scenario.
+
+A sweep specification is a TOML file (or the same from command-line
+options)::
+
+    base = "paper"                 # a named scenario
+    design = "grid"                # grid | random | latin | sobol | morris
+    samples = 64                   # points of random/latin; base samples of sobol/morris
+    seed = 1                       # for every design that draws
+    [set]                          # scenario changes common to every run
+    duration = 2.0
+    [options]                      # passed to galerkin.simulate for every run
+    basis = "full"
+    [vary]                         # name = [low, high] or {low, high, count} or {values}
+    "profile.speed" = {low = 2.0, high = 30.0, count = 57}
+    "profile.right_height" = [0.02, 0.2]
+    modes = {values = [5, 10, 20]}
+
+A varied name is a scenario parameter (anything :meth:`Scenario.replace
+<galerkin.scenario.Scenario.replace>` takes, e.g. ``speed`` or
+``vehicle.tyre_damping``) or an option of :func:`galerkin.simulate` with an
+integer default (``modes``, ``elements``, ``substeps``), whose values are
+rounded to integers.
+
+>>> spec = SweepSpec.from_text('design = "grid"\\n[vary]\\nspeed = {low = 2.0, high = 4.0, count = 3}')
+>>> spec.parameters[0].name, spec.parameters[0].grid().tolist()
+('speed', [2.0, 3.0, 4.0])
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field
+
+from ..errors import ParameterError
+from ..scenario import SCENARIOS, named_scenario
+
+DESIGNS = ("grid", "random", "latin", "sobol", "morris")
+"""Sampling designs: full grid, uniform random, Latin hypercube, Saltelli-Sobol
+(for Sobol indices) and Morris trajectories (for elementary effects)."""
+
+INTEGER_OPTIONS = ("modes", "elements", "substeps")
+"""Options of ``simulate`` that take integers; their sampled values are rounded."""
+
+SPEC_KEYS = ("base", "design", "samples", "seed", "set", "options", "vary")
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One varied quantity.
+
+    Attributes
+    ----------
+    name : str
+        Scenario parameter or integer option of ``simulate``.
+    low, high : float
+        Range (inclusive); for ``values`` their extremes.
+    count : int or None
+        Grid points (grid design); None for the other designs.
+    values : tuple or None
+        Explicit values (grid: all of them; other designs: the range they span,
+        rounded to the nearest listed value).
+    """
+
+    name: str
+    low: float
+    high: float
+    count: int = None
+    values: tuple = None
+
+    @property
+    def integer(self):
+        """True for an integer option (values rounded)."""
+        return self.name in INTEGER_OPTIONS
+
+    def grid(self):
+        """The grid values of this parameter."""
+        import numpy as np
+
+        if self.values is not None:
+            return np.array(self.values, dtype=float)
+        if self.count is None:
+            raise ParameterError(f"vary.{self.name}.count", None,
+                                 "a number of grid points for the grid design")
+        return np.linspace(self.low, self.high, self.count)
+
+    def value(self, unit):
+        """The parameter's value at ``unit`` in [0, 1] of its range."""
+        if self.values is not None:
+            ordered = sorted(self.values)
+            return ordered[min(len(ordered) - 1, int(unit * len(ordered)))]
+        value = self.low + unit * (self.high - self.low)
+        return int(round(value)) if self.integer else float(value)
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A sweep: base scenario, options, varied parameters and design.
+
+    Attributes
+    ----------
+    base : str
+        Named scenario (:data:`galerkin.scenario.SCENARIOS`).
+    design : str
+        One of :data:`DESIGNS`.
+    parameters : tuple of Parameter
+    samples : int
+        Points (random, latin) or base samples (sobol: ``samples (2 D + 2)``
+        runs for D parameters; morris: ``samples (D + 1)``).
+    seed : int
+    changes : dict
+        Scenario changes common to every run (``[set]``).
+    options : dict
+        Keyword arguments of :func:`galerkin.simulate` for every run.
+    """
+
+    base: str = "paper"
+    design: str = "grid"
+    parameters: tuple = ()
+    samples: int = 64
+    seed: int = 0
+    changes: dict = field(default_factory=dict)
+    options: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if self.base not in SCENARIOS:
+            raise ParameterError("base", self.base, "one of " + ", ".join(SCENARIOS))
+        if self.design not in DESIGNS:
+            raise ParameterError("design", self.design, "one of " + ", ".join(DESIGNS))
+        for name, value, low in (("samples", self.samples, 1), ("seed", self.seed, 0)):
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                raise ParameterError(name, value, f"an integer >= {low}")
+        if not self.parameters:
+            raise ParameterError("vary", {}, "at least one parameter to vary")
+        names = [p.name for p in self.parameters]
+        if len(set(names)) != len(names):
+            raise ParameterError("vary", names, "each parameter once")
+        scenario = named_scenario(self.base).replace(**self.changes)  # names a bad key
+        for parameter in self.parameters:
+            if parameter.name not in INTEGER_OPTIONS:
+                scenario.replace(**{parameter.name: parameter.low})  # names it if unknown
+                scenario.replace(**{parameter.name: parameter.high})
+
+    # -- construction --------------------------------------------------------
+    @classmethod
+    def from_text(cls, text, source="<text>"):
+        """Parse a TOML specification (see the module docstring)."""
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as error:
+            raise ParameterError("sweep specification", source, f"valid TOML ({error})") \
+                from None
+        return cls.from_dict(data)
+
+    @classmethod
+    def from_file(cls, path):
+        """Parse the TOML file at ``path``."""
+        try:
+            text = open(path, encoding="utf-8").read()
+        except (OSError, UnicodeDecodeError) as error:
+            raise ParameterError("SPEC", str(path), f"a readable TOML file ({error})") from None
+        return cls.from_text(text, str(path))
+
+    @classmethod
+    def from_dict(cls, data):
+        """Build from a parsed TOML mapping."""
+        unknown = sorted(set(data) - set(SPEC_KEYS))
+        if unknown:
+            raise ParameterError("sweep key", unknown[0], "one of " + ", ".join(SPEC_KEYS))
+        vary = data.get("vary", {})
+        if not isinstance(vary, dict):
+            raise ParameterError("vary", vary, "a table of parameter = range")
+        for key in ("set", "options"):
+            if not isinstance(data.get(key, {}), dict):
+                raise ParameterError(key, data[key], "a table of NAME = value")
+        return cls(base=data.get("base", "paper"), design=data.get("design", "grid"),
+                   parameters=tuple(parameter(name, value) for name, value in vary.items()),
+                   samples=data.get("samples", 64), seed=data.get("seed", 0),
+                   changes=dict(data.get("set", {})), options=dict(data.get("options", {})))
+
+    def with_changes(self, **changes):
+        """A copy with fields changed (validated again)."""
+        import dataclasses
+
+        return dataclasses.replace(self, **changes)
+
+    # -- identity ------------------------------------------------------------
+    def as_dict(self):
+        """JSON-ready record (stored beside the results)."""
+        return {"base": self.base, "design": self.design, "samples": self.samples,
+                "seed": self.seed, "set": self.changes, "options": self.options,
+                "vary": {p.name: {"low": p.low, "high": p.high, "count": p.count,
+                                  "values": list(p.values) if p.values else None}
+                         for p in self.parameters}}
+
+    def fingerprint(self):
+        """SHA-256 of :meth:`as_dict`: results of one sweep belong to one spec."""
+        text = json.dumps(self.as_dict(), sort_keys=True, default=str)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def parameter(name, value):
+    """A :class:`Parameter` from a TOML value or ``--vary`` text.
+
+    ``[low, high]``, ``{low, high, count}``, ``{values = [...]}``, or the text
+    ``"low:high"`` / ``"low:high:count"`` / ``"v1,v2,v3"``.
+
+    >>> parameter("speed", "2:30:57").count
+    57
+    >>> parameter("modes", "5,10,20").values
+    (5.0, 10.0, 20.0)
+    """
+    where = f"vary.{name}"
+    if isinstance(value, str):
+        value = _parse_text(where, value)
+    if isinstance(value, list) and len(value) == 2:
+        value = {"low": value[0], "high": value[1]}
+    if not isinstance(value, dict):
+        raise ParameterError(where, value, "[low, high], {low, high, count} or {values}")
+    unknown = sorted(set(value) - {"low", "high", "count", "values"})
+    if unknown:
+        raise ParameterError(f"{where}.{unknown[0]}", value[unknown[0]],
+                             "one of low, high, count, values")
+    if "values" in value:
+        values = value["values"]
+        if not isinstance(values, list) or not values or not all(_number(v) for v in values):
+            raise ParameterError(f"{where}.values", values, "a non-empty list of numbers")
+        values = tuple(float(v) for v in values)
+        return Parameter(name, min(values), max(values), len(values), values)
+    low, high = value.get("low"), value.get("high")
+    for key, number in (("low", low), ("high", high)):
+        if not _number(number):
+            raise ParameterError(f"{where}.{key}", number, "a finite number")
+    if not low < high:
+        raise ParameterError(f"{where}.high", high, f"greater than low = {low!r}")
+    count = value.get("count")
+    if count is not None and (isinstance(count, bool) or not isinstance(count, int)
+                              or not 1 <= count <= 100000):
+        raise ParameterError(f"{where}.count", count, "an integer from 1 to 100000")
+    return Parameter(name, float(low), float(high), count)
+
+
+def _number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) \
+        and math.isfinite(value)
+
+
+def _parse_text(where, text):
+    try:
+        if ":" in text:
+            parts = [float(p) for p in text.split(":")]
+            if len(parts) == 2:
+                return {"low": parts[0], "high": parts[1]}
+            if len(parts) == 3 and parts[2] == int(parts[2]):
+                return {"low": parts[0], "high": parts[1], "count": int(parts[2])}
+        else:
+            return {"values": [float(p) for p in text.split(",")]}
+    except ValueError:
+        pass
+    raise ParameterError(where, text, "LOW:HIGH, LOW:HIGH:COUNT or V1,V2,...")
