@@ -37,7 +37,7 @@ from galerkin.integrators import METHODS
 from galerkin.integrators.common import AUTO_FULL_HISTORY_SIZE
 from galerkin.road_models import (ROAD_MODELS, RoadModel, build_road, galerkin_road,
                                   register_road_model, road_builder, road_model_names,
-                                  road_option_names)
+                                  road_option_names, unregister_road_model)
 from galerkin.scenario import paper_scenario
 from galerkin.static import static_state
 from galerkin.stability import energy_balance
@@ -499,7 +499,7 @@ def custom_road():
     try:
         yield CUSTOM
     finally:
-        del ROAD_MODELS[CUSTOM]
+        unregister_road_model(CUSTOM)
 
 
 def test_a_registered_road_model_reaches_simulate_and_stability(custom_road):

@@ -48,6 +48,13 @@ def register_road_model(name, builder):
     ROAD_MODELS[name] = builder
 
 
+def unregister_road_model(name):
+    """Remove the road model registered under ``name`` (ParameterError if none is)."""
+    if name not in ROAD_MODELS:
+        raise ParameterError("name", name, "a registered road model: " + ", ".join(ROAD_MODELS))
+    del ROAD_MODELS[name]
+
+
 def road_model_names():
     """Registered names, in registration order."""
     return tuple(ROAD_MODELS)

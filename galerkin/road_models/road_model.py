@@ -25,7 +25,8 @@ the virtual-work (Lagrangian) form of the road equations the load vector *is*
 the patch-mean reading. A model may scale its rows differently; ``row_scale``
 holds the factors that bring its rows to that form:
 ``diag(row_scale) @ load_j == patch_mean_reading_j`` and
-``diag(row_scale) @ M_r`` is the physical (symmetric) mass matrix. With the
+``diag(row_scale) @ M_r`` is the physical (symmetric) mass matrix; ``diag(row_scale) @ K_r``
+must be symmetric too (the elastic energy of the energy accounting assumes it). With the
 patch-mean reading the coupled system is therefore symmetric after this row
 scaling and passive (MODEL_NOTES 2.6-2.7; :mod:`galerkin.stability`).
 """
