@@ -37,10 +37,13 @@ from galerkin.road_models.rigid import rigid_road
 from galerkin.scenario import paper_scenario
 from fem_reference.road_model_fem import DEFAULT_ELEMENTS
 from galerkin.simulate import UnstableDiscretisationError
+from galerkin.augmented import (AugmentedLayout, augmented_matrix, first_order_matrix,
+                                verifying_rows)
+from galerkin.contact import verifying_value
+from galerkin.energy import energy_balance
 from galerkin.stability import (GROWTH_TOLERANCE, UnstableDiscretisationWarning,
                                 analyse_stability, check_discretisation, eigenvalues,
-                                energy_balance, modal_tyre_damping, sine_tyre_damping,
-                                stability)
+                                modal_tyre_damping, sine_tyre_damping, stability)
 from galerkin.static import static_state
 from galerkin.system import CONTACT_STATES, CoupledSystem
 
@@ -302,6 +305,45 @@ def test_analyse_stability_bad_input():
         analyse_stability(system, method="arnoldi")
     with pytest.raises(ParameterError, match="state"):
         analyse_stability(system, states=[(2, 0)])
+
+
+# ---------------------------------------------------------------------------
+# the augmented state, shared by the event integrator, the eigen-solvers and
+# the energy accounting
+# ---------------------------------------------------------------------------
+@pytest.mark.parametrize("road", ["galerkin", "fem"])
+def test_augmented_matrix_contains_the_first_order_matrix_and_shifts_the_road(road):
+    """``A(s)`` of ``z = [q, q', 1, r_1, r_1', r_1'', r_2, ...]`` against the
+    first-order matrix of the eigen-solvers and against ``Qbar`` of the contact
+    law, on an arbitrary ``z``. The sine road's mass is diagonal, so both divide
+    by it: bit-equal. The FE mass is solved by Cholesky with different
+    right-hand sides: equal to cond(M) eps ~ 4e5 * 2.2e-16 ~ 1e-10 relative."""
+    system = _system(galerkin_road(SCENARIO, 5) if road == "galerkin" else fem_road(SCENARIO, 32))
+    layout = AugmentedLayout(system.size)
+    rng = np.random.default_rng(7)
+    z = rng.standard_normal(layout.dimension)
+    z[layout.constant] = 1.0
+    rows = verifying_rows(system)
+    q, v = z[layout.positions], z[layout.velocities]
+    for state in CONTACT_STATES:
+        matrix = augmented_matrix(system, state)
+        first_order = first_order_matrix(system, state)
+        leading = matrix[layout.first_order, layout.first_order]
+        if road == "galerkin":
+            assert np.array_equal(leading, first_order)
+        else:
+            assert np.abs(leading - first_order).max() <= 1e-10 * np.abs(first_order).max()
+        rate = matrix @ z
+        assert rate[layout.constant] == 0.0
+        for j in range(2):  # the road data move as a quadratic in time
+            assert rate[layout.road_height(j)] == z[layout.road_rate(j)]
+            assert rate[layout.road_rate(j)] == z[layout.road_curvature(j)]
+            assert rate[layout.road_curvature(j)] == 0.0
+    deflection = system.tyre_gradient @ q + z[[layout.road_height(j) for j in range(2)]]
+    deflection_rate = system.tyre_gradient @ v + z[[layout.road_rate(j) for j in range(2)]]
+    expected = verifying_value(system.tyre_stiffness, system.tyre_damping, deflection,
+                               deflection_rate)
+    assert rows @ z == pytest.approx(expected, rel=1e-12, abs=1e-9 * np.abs(expected).max())
 
 
 # ---------------------------------------------------------------------------

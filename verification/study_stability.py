@@ -25,9 +25,9 @@ from galerkin.road_profile import WHEELS
 from galerkin.scenario import paper_scenario
 from fem_reference.road_model_fem import DEFAULT_ELEMENTS
 from galerkin.simulate import UnstableDiscretisationError
+from galerkin.energy import energy_balance
 from galerkin.stability import (GROWTH_TOLERANCE, analyse_stability, eigenvalues,
-                                energy_balance, modal_tyre_damping, road_modes,
-                                sine_tyre_damping)
+                                modal_tyre_damping, road_modes, sine_tyre_damping)
 from galerkin.static import static_state
 from galerkin.system import CoupledSystem
 

@@ -1,0 +1,212 @@
+"""The augmented state of the coupled system and its autonomous matrix, written once.
+
+Between two events (a road-slope jump or a contact switch) the coupled
+system ``M q'' + C(s) q' + K(s) q = F(t, s)`` (:mod:`galerkin.system`) is
+linear and time-invariant, and each wheel's road height is quadratic in
+time. Appending the constant 1 and each wheel's road Taylor data makes it
+autonomous:
+
+    z = [q, q', 1, r_1, r_1', r_1'', r_2, r_2', r_2''],    z' = A(s) z,
+
+with ``(r_j'')' = 0``. :class:`AugmentedLayout` says where each part of
+``z`` sits; :func:`augmented_matrix` builds ``A(s)``, :func:`first_order_matrix`
+its leading block ``[[0, I], [-M^-1 K(s), -M^-1 C(s)]]`` (the matrix whose
+eigenvalues decide stability), and :func:`verifying_rows` the rows ``c_j``
+with ``Qbar_j = c_j . z`` (Eq. 6). Used by the event integrator
+(:mod:`galerkin.integrators.event`), the eigen-solvers
+(:mod:`galerkin.stability`) and the energy accounting (:mod:`galerkin.energy`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+
+ROAD_DATA_PER_WHEEL = 3
+"""Road Taylor data per wheel in ``z``: height ``r_j`` (m), rate ``r_j'`` (m/s),
+curvature in time ``r_j''`` (m/s^2)."""
+
+
+@dataclass(frozen=True)
+class AugmentedLayout:
+    """Index layout of ``z = [q, q', 1, r_1, r_1', r_1'', r_2, r_2', r_2'']``.
+
+    Parameters
+    ----------
+    coordinates : int
+        Number of generalised coordinates ``4 + n`` (``CoupledSystem.size``).
+
+    Examples
+    --------
+    >>> layout = AugmentedLayout(9)
+    >>> layout.dimension, layout.constant, layout.road_data(1)
+    (25, 18, slice(22, 25, None))
+    """
+
+    coordinates: int
+
+    @property
+    def dimension(self):
+        """Length of ``z``: ``2 (4 + n) + 7``."""
+        return 2 * self.coordinates + 1 + 2 * ROAD_DATA_PER_WHEEL
+
+    @property
+    def positions(self):
+        """Slice of ``q``."""
+        return slice(0, self.coordinates)
+
+    @property
+    def velocities(self):
+        """Slice of ``q'``."""
+        return slice(self.coordinates, 2 * self.coordinates)
+
+    @property
+    def vehicle_velocities(self):
+        """Slice of the vehicle's four velocities in ``q'``."""
+        return slice(self.coordinates, self.coordinates + 4)
+
+    @property
+    def road_velocities(self):
+        """Slice of the road model's part of ``q'`` (after the vehicle's four)."""
+        return slice(self.coordinates + 4, 2 * self.coordinates)
+
+    @property
+    def first_order(self):
+        """Slice of ``[q, q']``, the state of the first-order system."""
+        return slice(0, 2 * self.coordinates)
+
+    @property
+    def constant(self):
+        """Index of the constant 1 (carries gravity)."""
+        return 2 * self.coordinates
+
+    def road_height(self, wheel):
+        """Index of ``r_j`` of ``wheel`` (0 = left, 1 = right)."""
+        return self.constant + 1 + ROAD_DATA_PER_WHEEL * wheel
+
+    def road_rate(self, wheel):
+        """Index of ``r_j'``."""
+        return self.road_height(wheel) + 1
+
+    def road_curvature(self, wheel):
+        """Index of ``r_j''``."""
+        return self.road_height(wheel) + 2
+
+    def road_data(self, wheel):
+        """Slice of ``[r_j, r_j', r_j'']``."""
+        start = self.road_height(wheel)
+        return slice(start, start + ROAD_DATA_PER_WHEEL)
+
+    def set_road(self, z, road_data):
+        """Write both wheels' road data into ``z`` (in place).
+
+        Parameters
+        ----------
+        z : ndarray, shape (dimension,) or (K, dimension)
+        road_data : ndarray, shape (2, 3) or (2, K, 3)
+            Per wheel ``[r_j, r_j', r_j'']`` (m, m/s, m/s^2), as
+            :meth:`~galerkin.road_profile.RoadProfile.polynomial` gives them.
+        """
+        for wheel in range(2):
+            z[..., self.road_data(wheel)] = road_data[wheel]
+
+
+def as_dense(matrix):
+    """``matrix`` as a dense ndarray (sparse matrices are converted)."""
+    return matrix.toarray() if sp.issparse(matrix) else np.asarray(matrix)
+
+
+def solve_with_mass(mass, right, divide_diagonal=True):
+    """``M^-1 right`` for the symmetric positive definite mass matrix ``M``.
+
+    Parameters
+    ----------
+    mass : ndarray, shape (size, size)
+    right : ndarray, shape (size, k)
+    divide_diagonal : bool
+        Divide directly when ``M`` is diagonal (the sine bases); otherwise
+        always a Cholesky solve. Both are exact to round-off; the energy
+        accounting keeps the Cholesky solve so that its numbers stay as
+        they were.
+    """
+    if divide_diagonal and np.count_nonzero(mass - np.diag(np.diag(mass))) == 0:
+        return right / np.diag(mass)[:, None]
+    return la.solve(mass, right, assume_a="pos")
+
+
+def first_order_matrix(system, state):
+    """The dense first-order matrix ``A(s) = [[0, I], [-M^-1 K(s), -M^-1 C(s)]]``.
+
+    Size ``2 (4 + n)``: the leading block of :func:`augmented_matrix`.
+    """
+    state = tuple(int(v) for v in state)
+    damping, stiffness = system.operators(state)
+    mass = as_dense(system.mass)
+    damping, stiffness = as_dense(damping), as_dense(stiffness)
+    n = system.size
+    matrix = np.zeros((2 * n, 2 * n))
+    matrix[:n, n:] = np.eye(n)
+    matrix[n:] = solve_with_mass(mass, np.hstack([-stiffness, -damping]))
+    return matrix
+
+
+def augmented_matrix(system, state, divide_diagonal=True):
+    """``A(s)`` of the augmented system ``z' = A(s) z`` (:class:`AugmentedLayout`).
+
+    The rows of ``q'`` hold the accelerations
+    ``M^-1 (-K(s) q - C(s) q' + g f_gravity + sum_j s_j h_j (k_L r_j + c_L r_j'))``;
+    the road rows shift each wheel's Taylor data (``r' = r'``, ``(r')' = r''``,
+    ``(r'')' = 0``).
+
+    Parameters
+    ----------
+    system : CoupledSystem
+    state : tuple
+        Contact state ``(s_1, s_2)``.
+    divide_diagonal : bool
+        See :func:`solve_with_mass`.
+
+    Returns
+    -------
+    ndarray, shape (dimension, dimension)
+    """
+    layout = AugmentedLayout(system.size)
+    n = system.size
+    damping, stiffness = (as_dense(x) for x in system.operators(state))
+    mass = as_dense(system.mass)
+    forcing = np.zeros((n, layout.dimension - 2 * n))  # columns of [1, r_1 .., r_2'']
+    forcing[:, 0] = system.gravity_force
+    road_columns = [layout.road_height(0), layout.road_rate(0),
+                    layout.road_height(1), layout.road_rate(1)]
+    forcing[:, [c - layout.constant for c in road_columns]] = system.forcing_map(state)
+    right = np.hstack([-stiffness, -damping, forcing])
+    matrix = np.zeros((layout.dimension, layout.dimension))
+    matrix[layout.positions, layout.velocities] = np.eye(n)
+    matrix[layout.velocities] = solve_with_mass(mass, right, divide_diagonal)
+    for wheel in range(2):
+        height, rate = layout.road_height(wheel), layout.road_rate(wheel)
+        matrix[height, rate] = 1.0
+        matrix[rate, layout.road_curvature(wheel)] = 1.0
+    return matrix
+
+
+def verifying_rows(system):
+    """Rows ``c_j`` (shape (2, dimension)) with ``Qbar_j = c_j . z``, N.
+
+    ``Qbar_j = k_L (g_j . q + r_j) + c_L (g_j . q' + r_j')`` (Eq. 6).
+    """
+    layout = AugmentedLayout(system.size)
+    rows = np.zeros((2, layout.dimension))
+    for wheel in range(2):
+        rows[wheel, layout.positions] = system.tyre_stiffness * system.tyre_gradient[wheel]
+        rows[wheel, layout.velocities] = system.tyre_damping * system.tyre_gradient[wheel]
+        rows[wheel, layout.road_height(wheel)] = system.tyre_stiffness
+        rows[wheel, layout.road_rate(wheel)] = system.tyre_damping
+    return rows
+
+
+__all__ = ["AugmentedLayout", "ROAD_DATA_PER_WHEEL", "as_dense", "solve_with_mass",
+           "first_order_matrix", "augmented_matrix", "verifying_rows"]
