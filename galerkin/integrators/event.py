@@ -7,7 +7,8 @@ Taylor data makes it autonomous:
 
     z = [q, q', 1, r_1, r_1', r_1'', r_2, r_2', r_2''],   z' = A(s) z,
 
-with ``(r_j'')' = 0``. So ``z(t + tau) = expm(A(s) tau) z(t)`` exactly (up to
+with ``(r_j'')' = 0`` (the layout and ``A(s)``: :mod:`galerkin.augmented`).
+So ``z(t + tau) = expm(A(s) tau) z(t)`` exactly (up to
 round-off in the matrix exponential, which, unlike an eigendecomposition,
 is unaffected by the rigid-body Jordan blocks of the state (0, 0)).
 
@@ -20,8 +21,9 @@ that a brief excursion of a verifying value cannot hide between two samples.
 Switch detection: on each step the verifying values ``Qbar_j`` and their
 exact rates are known at both ends; a switch is flagged if the end value has
 the triggering sign, or if the cubic Hermite interpolant dips across zero and
-the exact solution confirms it. The instant is then found by Brent's method
-on the exact solution, to about 1e-15 s.
+the exact solution confirms it (the rules shared with ``event-implicit``:
+:mod:`galerkin.integrators.switching`). The instant is then found by Brent's
+method on the exact solution, to about 1e-15 s.
 
 Road-slope jumps are stepped to exactly; there the road data are reset from
 the profile and any wheel whose verifying value jumped across zero switches
@@ -40,9 +42,11 @@ import numpy as np
 import scipy.linalg as la
 from scipy.optimize import brentq
 
+from ..augmented import AugmentedLayout, augmented_matrix, verifying_rows
 from ..errors import ParameterError
 from .base import Integrator
 from .common import ContactTracker, Progress
+from .switching import StepEnds, earliest_switch, hermite_dips
 
 MAX_SUBSTEPS = 256
 BLOCK_FLOATS = 4_000_000  # memory budget of the stacked propagator powers
@@ -64,13 +68,11 @@ class EventExact(Integrator):
 
     def __init__(self, system, initial, progress=False, substeps=None):
         super().__init__(system, initial, progress)
-        n = system.size
-        self.n = n
-        self.m = 2 * n + 7
+        self.layout = AugmentedLayout(system.size)
+        self.m = self.layout.dimension
         self.dt = system.scenario.run.time_step
-        self._exo = 2 * n  # index of the constant 1
         self._matrices = {}
-        self._verify_rows = self._build_verify_rows()
+        self._verify_rows = verifying_rows(system)  # Qbar_j = c_j . z
         self.omega_max = self._largest_rate()
         if substeps is None:
             substeps = max(1, math.ceil(self.dt * self.omega_max / (math.pi / 4)))
@@ -89,42 +91,11 @@ class EventExact(Integrator):
                 "root_finding": "Brent on the exact solution, rtol 4 eps"}
 
     # -- the augmented linear system ------------------------------------
-    def _build_verify_rows(self):
-        """Rows ``c_j`` with ``Qbar_j = c_j . z``."""
-        system, n, e = self.system, self.n, 2 * self.n
-        rows = np.zeros((2, self.m))
-        for j in range(2):
-            rows[j, :n] = system.tyre_stiffness * system.tyre_gradient[j]
-            rows[j, n:2 * n] = system.tyre_damping * system.tyre_gradient[j]
-            rows[j, e + 1 + 3 * j] = system.tyre_stiffness
-            rows[j, e + 2 + 3 * j] = system.tyre_damping
-        return rows
-
     def _system_matrix(self, state):
         """``A(s)`` and ``c A(s)`` for contact state ``s`` (cached)."""
         if state in self._matrices:
             return self._matrices[state]
-        system, n, e = self.system, self.n, 2 * self.n
-        damping, stiffness = system.operators(state)
-        mass = system.mass
-        if system.sparse:
-            damping, stiffness, mass = damping.toarray(), stiffness.toarray(), mass.toarray()
-        forcing = np.zeros((n, 7))
-        forcing[:, 0] = system.gravity_force
-        road = system.forcing_map(state)  # columns r1, r1', r2, r2'
-        forcing[:, [1, 2, 4, 5]] = road
-        right = np.hstack([-stiffness, -damping, forcing])
-        if np.count_nonzero(mass - np.diag(np.diag(mass))) == 0:
-            acceleration = right / np.diag(mass)[:, None]
-        else:
-            acceleration = la.solve(mass, right, assume_a="pos")
-        matrix = np.zeros((self.m, self.m))
-        matrix[:n, n:2 * n] = np.eye(n)
-        matrix[n:2 * n] = acceleration
-        for j in range(2):
-            base = e + 1 + 3 * j
-            matrix[base, base + 1] = 1.0
-            matrix[base + 1, base + 2] = 1.0
+        matrix = augmented_matrix(self.system, state)
         entry = {"A": matrix, "rate_rows": self._verify_rows @ matrix}
         self._matrices[state] = entry
         return entry
@@ -132,8 +103,9 @@ class EventExact(Integrator):
     def _largest_rate(self):
         states = {(1, 1), (0, 0)} & set(self.system.states) or {(1, 1)}
         largest = 0.0
+        first_order = self.layout.first_order
         for state in states:
-            dynamic = self._system_matrix(state)["A"][:2 * self.n, :2 * self.n]
+            dynamic = self._system_matrix(state)["A"][first_order, first_order]
             largest = max(largest, float(np.max(np.abs(la.eigvals(dynamic)))))
         return largest
 
@@ -163,16 +135,16 @@ class EventExact(Integrator):
 
     # -- the main loop -----------------------------------------------------
     def run(self, recorder):
-        system, n, m, h = self.system, self.n, self.m, self.h
+        system, m, h = self.system, self.m, self.h
         profile = system.scenario.profile
         sub = self.substeps
         last = (recorder.times.size - 1) * sub  # internal index of the end
         end_time = last * h
         kinks = [t for t in profile.kink_times() if t < end_time * (1 + 1e-15)]
         z = np.zeros(m)
-        z[:n] = self.initial.coordinates
-        z[self._exo] = 1.0
-        self._set_road(z, profile.polynomial(0.0))
+        z[self.layout.positions] = self.initial.coordinates
+        z[self.layout.constant] = 1.0
+        self.layout.set_road(z, profile.polynomial(0.0))
         self.tracker = ContactTracker((1, 1))
         self._resolve(0.0, z)  # a bump may start at t = 0 with a jump of Qbar
         self._record(recorder, 0, z)
@@ -208,7 +180,7 @@ class EventExact(Integrator):
             z, t = z_new, target
             if target == next_kink:
                 kinks.pop(0)
-                self._set_road(z, profile.polynomial(t))
+                self.layout.set_road(z, profile.polynomial(t))
                 self._resolve(t, z)
             grid_index = t / h
             if abs(grid_index - round(grid_index)) <= 1e-9:
@@ -266,7 +238,7 @@ class EventExact(Integrator):
             self._record(recorder, nearest // self.substeps, z)
         return nearest * self.h, max(k, nearest), True
 
-    # -- detection and location -------------------------------------------
+    # -- detection and location (shared rules: galerkin.integrators.switching) --
     def _signed(self, values):
         """Verifying values signed so that a negative value triggers a switch."""
         return values * self.tracker.sign
@@ -285,71 +257,58 @@ class EventExact(Integrator):
         points = np.vstack([z, block])
         f = self._signed(points @ self._verify_rows.T)
         d = self._signed(points @ entry["rate_rows"].T)
-        ends = f[1:] < 0.0
-        dips = self._hermite_dip(f[:-1], d[:-1], f[1:], d[1:], span) & ~ends
+        steps = StepEnds(f[:-1], d[:-1], f[1:], d[1:], span)
+        ends = steps.ends_negative()
+        dips = hermite_dips(steps) & ~ends
         for i in np.flatnonzero((ends | dips).any(axis=1)):
             if ends[i].any():
                 return int(i)
+            step = StepEnds(f[i], d[i], f[i + 1], d[i + 1], span)
             for j in np.flatnonzero(dips[i]):
-                if self._confirmed_dip(points[i], f[i, j], d[i, j], f[i + 1, j],
-                                       d[i + 1, j], span, j) is not None:
+                if self._confirmed_dip(points[i], step, j) is not None:
                     return int(i)
         return None
 
-    def _confirmed_dip(self, z, f0, d0, f1, d1, span, wheel):
-        """Time in the step where the exact signed value of ``wheel`` is negative
-        at the Hermite interpolant's minimum, or None."""
-        u, value = _hermite_minimum(f0, d0, f1, d1, span)
+    def _confirmed_dip(self, z, step, wheel):
+        """Time in the step (from ``z``, :class:`StepEnds` ``step``) where the exact
+        signed value of ``wheel`` is negative at the Hermite interpolant's minimum,
+        or None."""
+        u, value = step.hermite_minimum(wheel)
         u = float(u)
         if not (value < 0.0 and 0.0 < u < 1.0):
             return None
-        theta = u * span
+        theta = u * step.span
         exact = self._signed(self._verify_rows @ self._propagate(self.tracker.state, z, theta))
         return theta if exact[wheel] < 0.0 else None
-
-    @staticmethod
-    def _hermite_dip(f0, d0, f1, d1, h):
-        """True where the cubic Hermite interpolant dips below zero inside the step.
-
-        Vectorised over arrays of end values ``f`` and rates ``d``.
-        """
-        candidate = (d0 < 0.0) & (d1 > 0.0) & (f0 >= 0.0) & (f1 >= 0.0)
-        if not candidate.any():
-            return candidate
-        u, value = _hermite_minimum(f0[candidate], d0[candidate], f1[candidate],
-                                    d1[candidate], h)
-        dip = np.zeros_like(candidate)
-        dip[candidate] = value < 0.0
-        return dip
 
     def _locate(self, z, z_end, span):
         """Earliest switch in ``[0, span]`` from ``z``: ``(theta, wheel)``, or None."""
         entry = self._system_matrix(self.tracker.state)
-        f0 = self._signed(self._verify_rows @ z)
-        f1 = self._signed(self._verify_rows @ z_end)
-        d0 = self._signed(entry["rate_rows"] @ z)
-        d1 = self._signed(entry["rate_rows"] @ z_end)
-        best = None
-        for j in range(2):
-            def signed(theta, j=j):
+        step = StepEnds.signed((self._verify_rows @ z, entry["rate_rows"] @ z),
+                               (self._verify_rows @ z_end, entry["rate_rows"] @ z_end),
+                               self.tracker.sign, span)
+
+        def locate(wheel):
+            """Brent's method on the exact solution, bracketed by the step end or
+            the confirmed dip."""
+            def signed(theta):
                 return self._signed(self._verify_rows @ self._propagate(
-                    self.tracker.state, z, theta))[j]
-            if f1[j] < 0.0:
+                    self.tracker.state, z, theta))[wheel]
+            if step.end_value[wheel] < 0.0:
                 hi = span
-            elif f0[j] >= 0.0:
-                hi = self._confirmed_dip(z, f0[j], d0[j], f1[j], d1[j], span, j)
+            elif step.start_value[wheel] >= 0.0:
+                hi = self._confirmed_dip(z, step, wheel)
             else:
                 hi = None
             if hi is None:
-                continue
+                return None
             lo = 0.0
-            if f0[j] <= 0.0:
+            if step.start_value[wheel] <= 0.0:
                 lo = self._positive_point(signed, hi)
-            theta = 0.0 if lo is None else brentq(
+            return 0.0 if lo is None else brentq(
                 signed, lo, hi, xtol=1e-15, rtol=ROOT_RTOL, maxiter=200)
-            if best is None or theta < best[0]:
-                best = (theta, j)
-        return best
+
+        return earliest_switch(locate)
 
     @staticmethod
     def _positive_point(signed, hi):
@@ -381,42 +340,12 @@ class EventExact(Integrator):
             self._tolerance,
             rates_for_state=lambda state: self._system_matrix(state)["rate_rows"] @ z)
 
-    def _set_road(self, z, polynomial):
-        e = self._exo
-        for j in range(2):
-            z[e + 1 + 3 * j: e + 4 + 3 * j] = polynomial[j]
-
     def _record(self, recorder, index, z):
         points = np.atleast_2d(z)
-        n = self.n
+        layout = self.layout
         # only the acceleration rows of z' = A z are needed
-        accelerations = points @ self._system_matrix(self.tracker.state)["A"][n:2 * n].T
-        recorder.record(index, points[:, :n], points[:, n:2 * n], accelerations,
-                        self.tracker.state)
+        accelerations = points @ self._system_matrix(self.tracker.state)["A"][
+            layout.velocities].T
+        recorder.record(index, points[:, layout.positions], points[:, layout.velocities],
+                        accelerations, self.tracker.state)
 
-
-def _hermite_minimum(f0, d0, f1, d1, h):
-    """``(u, p(u))``: the smallest value of the cubic Hermite interpolant on
-    ``u`` in [0, 1] with end values ``f0, f1`` and end rates ``d0, d1``
-    (per unit time; ``h`` is the step). Vectorised; the ends count too."""
-    f0, d0, f1, d1 = (np.asarray(x, dtype=float) for x in (f0, d0, f1, d1))
-    a1 = h * d0
-    a2 = 3.0 * (f1 - f0) - 2.0 * h * d0 - h * d1
-    a3 = 2.0 * (f0 - f1) + h * d0 + h * d1
-    best_u = np.where(f1 < f0, 1.0, 0.0)
-    best = np.minimum(f0, f1)
-    # critical points: 3 a3 u^2 + 2 a2 u + a1 = 0
-    qa, qb, qc = 3.0 * a3, 2.0 * a2, a1
-    disc = qb * qb - 4.0 * qa * qc
-    with np.errstate(divide="ignore", invalid="ignore"):
-        root = np.sqrt(np.maximum(disc, 0.0))
-        linear = -qc / qb
-        candidates = [np.where(np.abs(qa) > 1e-300, (-qb + root) / (2.0 * qa), linear),
-                      np.where(np.abs(qa) > 1e-300, (-qb - root) / (2.0 * qa), linear)]
-    for u in candidates:
-        valid = (disc >= 0.0) & np.isfinite(u) & (u > 0.0) & (u < 1.0)
-        value = ((a3 * u + a2) * u + a1) * u + f0
-        better = valid & (value < best)
-        best = np.where(better, value, best)
-        best_u = np.where(better, u, best_u)
-    return best_u, best

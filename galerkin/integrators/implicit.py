@@ -15,7 +15,8 @@ a finite-element road has thousands of coordinates and spurious modes up to
   triggering sign, or the cubic Hermite interpolant of ``Qbar`` (values and
   rates at both ends) dips across zero; its instant is the interpolant's
   first downward root, and the step is re-taken to that instant before the
-  state is flipped. Switch instants are second order in the step once the
+  state is flipped (the rules shared with ``event``:
+  :mod:`galerkin.integrators.switching`). Switch instants are second order in the step once the
   step resolves the modes that the tyre damper sees; modes far above
   ``1/h`` (the FE road's, or a sine basis at large N) are not resolved and
   leave an offset of about one step (measured: 1.1e-4 s at dt = 1e-4 s for
@@ -32,6 +33,7 @@ import scipy.sparse.linalg as spla
 from ..errors import ParameterError
 from .base import Integrator
 from .common import ContactTracker, Progress
+from .switching import StepEnds, earliest_switch, interpolated_switch
 
 
 class EventImplicit(Integrator):
@@ -202,37 +204,12 @@ class EventImplicit(Integrator):
         return tracker.switches
 
     def _first_switch(self, tracker, start, end, polynomial, tau, step):
-        """``(theta, wheel)`` of the first switch within the step, or None."""
-        f0, d0 = (x * tracker.sign for x in self._verifying(*start, polynomial, tau))
-        f1, d1 = (x * tracker.sign for x in self._verifying(*end, polynomial, tau + step))
-        best = None
-        for j in range(2):
-            if not (f1[j] < 0.0 or (d0[j] < 0.0 < d1[j] and f0[j] >= 0.0 and f1[j] >= 0.0)):
-                continue
-            u = _first_downward_root(f0[j], d0[j], f1[j], d1[j], step)
-            if u is None:
-                if f1[j] < 0.0:
-                    u = 1.0  # the interpolant missed it; switch at the step end
-                else:
-                    continue
-            if best is None or u * step < best[0]:
-                best = (u * step, j)
-        return best
+        """``(theta, wheel)`` of the first switch within the step, or None.
 
-
-def _first_downward_root(f0, d0, f1, d1, step):
-    """Smallest ``u`` in (0, 1] where the cubic Hermite interpolant crosses
-    zero downwards, or None."""
-    a1 = step * d0
-    a2 = 3.0 * (f1 - f0) - 2.0 * step * d0 - step * d1
-    a3 = 2.0 * (f0 - f1) + step * d0 + step * d1
-    roots = np.roots([a3, a2, a1, f0]) if abs(a3) > 0 else np.roots([a2, a1, f0])
-    candidates = []
-    for root in roots:
-        if abs(root.imag) > 1e-9:
-            continue
-        u = root.real
-        slope = (3.0 * a3 * u + 2.0 * a2) * u + a1
-        if 0.0 < u <= 1.0 + 1e-12 and slope <= 0.0:
-            candidates.append(min(u, 1.0))
-    return min(candidates) if candidates else None
+        The switch instant is the first downward root of the cubic Hermite
+        interpolant of ``Qbar`` (:func:`~galerkin.integrators.switching.interpolated_switch`).
+        """
+        ends = StepEnds.signed(self._verifying(*start, polynomial, tau),
+                               self._verifying(*end, polynomial, tau + step),
+                               tracker.sign, step)
+        return earliest_switch(lambda wheel: interpolated_switch(ends, wheel))
