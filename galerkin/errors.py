@@ -49,3 +49,38 @@ class ChatteringError(RuntimeError):
             "resolve the contact state here (Qbar = 0 with no direction to leave "
             "it, or a defect of the integrator: please report the scenario)"
         )
+
+
+class SwitchLimitError(ChatteringError):
+    """More contact switches in one run than the integrators accept.
+
+    Raised by :class:`~galerkin.integrators.common.ContactTracker` beyond
+    :data:`~galerkin.integrators.common.MAX_SWITCHES` switches: a contact
+    state that keeps flipping (typically a fixed-step integrator whose step
+    does not resolve the tyre-coupled modes, or an unstable discretisation
+    run with ``allow_unstable``) instead of a bounded number of separations.
+    A :class:`ChatteringError`, so the CLI exits with the same status.
+
+    Attributes
+    ----------
+    time : float
+        Instant of the switch that passed the limit, s.
+    switches : int
+        Switches recorded by then.
+    limit : int
+        The limit.
+    """
+
+    def __init__(self, time, switches, limit):
+        self.time = time
+        self.wheel = None
+        self.switches = switches
+        self.limit = limit
+        # not ChatteringError.__init__: its message is about one wheel in a tiny window
+        RuntimeError.__init__(
+            self,
+            f"{switches} contact switches by t = {time:.9g} s, more than the limit of "
+            f"{limit}: the contact state keeps flipping. Use a finer time step (--dt, "
+            "or more substeps of the event integrators), check `halfcar stability` "
+            "for an unstable discretisation, or use tyre_reading='patch-mean' "
+            "(--tyre-reading patch-mean), which is passive for every mesh and basis")

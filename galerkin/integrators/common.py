@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..contact import verifying_value
-from ..errors import ChatteringError
+from ..errors import ChatteringError, SwitchLimitError
 from ..road_profile import WHEELS
 
 AUTO_FULL_HISTORY_SIZE = 64
@@ -47,7 +47,8 @@ class ContactTracker:
     Shared by the event-locating integrators. :meth:`flip` raises
     :class:`~galerkin.errors.ChatteringError` when one wheel switches more
     than :data:`CHATTER_COUNT` times within :data:`CHATTER_WINDOW` seconds,
-    and RuntimeError beyond :data:`MAX_SWITCHES` switches in all.
+    and :class:`~galerkin.errors.SwitchLimitError` (a ChatteringError) beyond
+    :data:`MAX_SWITCHES` switches in all.
     """
 
     def __init__(self, state=(1, 1)):
@@ -67,9 +68,7 @@ class ContactTracker:
         self.state = tuple(state)
         self.switches.append(Switch(float(t), int(wheel), state[wheel]))
         if len(self.switches) > MAX_SWITCHES:
-            raise RuntimeError(
-                f"more than {MAX_SWITCHES} contact switches by t = {t:.9g} s; "
-                "the discretisation is probably unstable or chattering")
+            raise SwitchLimitError(float(t), len(self.switches), MAX_SWITCHES)
         recent = self._recent[wheel]
         recent.append(t)
         while recent and recent[0] < t - CHATTER_WINDOW:
