@@ -40,7 +40,7 @@ from galerkin.road_models import (ROAD_MODELS, RoadModel, build_road, galerkin_r
                                   road_option_names, unregister_road_model)
 from galerkin.scenario import paper_scenario
 from galerkin.static import static_state
-from galerkin.stability import energy_balance
+from galerkin.energy import energy_balance
 from galerkin.stability import stability
 from galerkin.system import CONTACT_STATES, CoupledSystem
 

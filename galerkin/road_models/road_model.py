@@ -86,7 +86,7 @@ class RoadModel:
         Factors bringing the road rows to virtual-work form (module
         docstring): 1 for the FE road (rows per unit length), the modal mass
         over ``rho h_B`` (``L b_B / 2``) for the sine road. Needed only for
-        energy accounting (:func:`galerkin.stability.energy_balance`).
+        energy accounting (:func:`galerkin.energy.energy_balance`).
     """
 
     name: str
