@@ -16,9 +16,11 @@ matplotlib.use("Agg")
 import pytest  # noqa: E402
 from matplotlib.figure import Figure as MplFigure  # noqa: E402
 
+from galerkin.scenario import paper_scenario  # noqa: E402
+from verification.runs import Runner  # noqa: E402
 from verification.study import StudyResult  # noqa: E402
-from verification.study_cross_model import (FEM_FINEST, alpha_decay_rate,  # noqa: E402
-                                            cross_model_study)
+from verification.study_cross_model import (FEM_FINEST, LEVELS, Setting,  # noqa: E402
+                                            alpha_decay_rate, cross_model_study, run_label)
 
 
 @pytest.fixture(scope="module")
@@ -122,3 +124,26 @@ def test_figures_draw(study, index):
 def test_checks_have_finite_values(study):
     for check in study.checks:
         assert check.value is not None and math.isfinite(check.value), check.name
+
+
+def test_every_level_run_is_recorded_once_with_its_contact_loss_times(study):
+    """report.json lists each separation-on run once, under its table label."""
+    losses = study.data["contact_loss_s"]
+    for row in _table(study, "cross_model_levels").rows:
+        assert losses[row[0]] == [row[3], row[4]], row[0]
+    assert list(study.data["switches"]) == list(losses)
+    sub_elements, substeps = LEVELS[True].substep_fem[0]
+    assert f"FEM E={sub_elements} alpha rho=0.9 dt/{substeps}" in losses
+
+
+def test_runs_are_named_by_road_level_and_integrator():
+    setting = Setting(LEVELS[True], paper_scenario(), Runner())
+    assert run_label(setting.galerkin(80)) == "Galerkin full N=80 exact"
+    assert run_label(setting.galerkin(5, "odd")) == "Galerkin odd N=5 exact"
+    assert run_label(setting.galerkin_alpha(200, 1.0)) == "Galerkin full N=200 alpha rho=1"
+    assert run_label(setting.fem(128, 0.9, substeps=4)) == "FEM E=128 alpha rho=0.9 dt/4"
+    # one simulation, however it is asked for; separation off is another one
+    assert setting.fem(64, 0.9) == setting.fem(64, 0.9, separation=True)
+    assert setting.fem(64, 0.9) != setting.fem(64, 0.9, separation=False)
+    assert setting.galerkin(80, duration=1.2) == setting.galerkin(80)  # quick: 1.2 s
+    assert not setting.runner.records  # naming a run does not simulate it

@@ -15,9 +15,12 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
+from galerkin.errors import ParameterError  # noqa: E402
+from verification.runs import Run, Runner  # noqa: E402
 from verification.study import StudyResult  # noqa: E402
-from verification.study_temporal import (PAPER_STEP, QUICK, aligned_step,  # noqa: E402
-                                         shifted_scenario, temporal_study)
+from verification.study_temporal import (PAPER_STEP, QUICK, Outcome,  # noqa: E402
+                                         aligned_step, outcome, shifted_scenario,
+                                         temporal_study)
 
 
 @pytest.fixture(scope="module")
@@ -111,3 +114,20 @@ def test_quick_plan_has_the_paper_step_for_the_implicit_integrator():
     assert PAPER_STEP in QUICK.implicit_steps
     assert QUICK.phases >= 4
     assert len(QUICK.paper_steps) >= 5
+
+
+def test_runner_simulates_each_run_once_and_keeps_only_the_outcome():
+    runner = Runner(keep=outcome)
+    scenario = shifted_scenario(1.6e-3, 0.0)
+    first = runner(Run.of(scenario, modes=5, basis="odd", integrator="paper"))
+    assert isinstance(first, Outcome)
+    assert first.contact_loss.shape == (2,) and first.forces.shape == (first.bounce.size, 2)
+    # the same run, options in another order: not simulated again
+    assert runner(Run.of(scenario, integrator="paper", basis="odd", modes=5)) is first
+    assert len(runner.records) == 1 and runner.records[0].wall_seconds > 0
+    # the bumps moved by half a step: another run, the same switch sequence
+    shifted = runner(Run.of(shifted_scenario(1.6e-3, 0.5), modes=5, basis="odd",
+                            integrator="paper"))
+    assert len(runner.records) == 2 and shifted.sequence == first.sequence
+    with pytest.raises(ParameterError):
+        Run.of(scenario, modes=[5])  # options must be hashable to name a run
