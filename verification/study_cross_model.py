@@ -25,6 +25,13 @@ Two integrators are involved and must be kept apart:
 Everything reported is computed here; nothing is typed in. ``quick=True``
 shortens the run to 1.2 s (every contact switch of the paper's example lies
 in 0.68-1.14 s) and uses fewer levels.
+
+Layout: :func:`_study` first measures (one function per measurement, each
+returning a small record: :class:`Eigenvalues`, :class:`LevelRuns`,
+:class:`Bonded`, :class:`Limits`, ...; every simulation goes through one
+:class:`~verification.runs.Runner`, so each runs once), then assembles the
+report's sections (``_*_section``), merged in report order by
+:func:`~verification.study.merge_sections`.
 """
 
 from __future__ import annotations

@@ -10,6 +10,11 @@ damping the tyre damper gives each road mode (closed form for the sine modes,
 numerical for the FE modes), checks the discrete work-energy identity, and
 shows the effect of the reading on the paper's example and on the
 Galerkin-FEM agreement.
+
+Layout: :func:`stability_study` measures what several sections share
+(:func:`_sine_bases`, :func:`_fe_meshes`, :func:`_solver_gap`), then assembles
+the sections in report order; the guard, energy and effect sections make their
+own runs (through one :class:`~verification.runs.Runner`).
 """
 
 from __future__ import annotations

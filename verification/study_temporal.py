@@ -44,6 +44,11 @@ error coefficient. Two measures make the dependence on ``dt`` visible:
 The runs cover ``[0, DURATION]`` (every switch of the example happens
 before 1.14 s); the paper's ``dt = 1e-4`` s result is also computed on the
 full 5-s run, and a check compares the two.
+
+Layout: :func:`_temporal_study` measures (:func:`_paper_grid`,
+:func:`_aligned_steps`, :func:`_implicit`, :func:`_published`; every
+simulation goes through one :class:`~verification.runs.Runner` that keeps only
+its :class:`Outcome`), then assembles one section per integrator and the figure.
 """
 
 from __future__ import annotations
@@ -59,7 +64,7 @@ from galerkin.threads import single_threaded_blas
 
 from .convergence import fitted_order, observed_order_pairwise
 from .runs import Run, Runner
-from .study import Check, Figure, Section, merge_sections, Table
+from .study import Check, Figure, Section, Table, merge_sections
 
 MODES, BASIS = 5, "odd"
 """The paper's road discretisation."""
