@@ -33,6 +33,7 @@ STUDIES = {
     "cross_model": "verification.study_cross_model:cross_model_study",
     "stability": "verification.study_stability:stability_study",
     "speed": "verification.study_speed:speed_study",
+    "profiles": "verification.study_profiles:profiles_study",
 }
 """Studies in report order: key -> ``"module:function"``."""
 

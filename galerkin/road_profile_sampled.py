@@ -1,0 +1,129 @@
+"""Piecewise-linear tracks through samples: the core of measured and random profiles.
+
+Heights ``h_j,i`` are given at travelled distances ``X_i`` (strictly
+increasing). Between two samples the road is the straight line through them;
+before the first sample it is level at the first height, after the last
+level at the last height (flat continuation). In time, with ``x = V t``,
+each piece is linear (``r'' = 0``) and the slope jumps at the instants
+``T_i = X_i / V``: the kinks.
+
+Locating the piece of an instant is a binary search (``numpy.searchsorted``),
+so a profile of 10^5 or more samples costs O(log n) per instant. The
+evaluation at a sample is exact: ``r(T_i) = h_i`` bit for bit.
+
+>>> tracks = PiecewiseLinearTracks([0.0, 1.0, 3.0], [[0.0, 0.1, 0.1], [0.0, 0.0, -0.2]],
+...                                speed=2.0)
+>>> tracks.kink_times()
+[0.5, 1.5]
+>>> tracks.samples(np.array([0.25, 2.0]))[:, :2].round(12).tolist()
+[[[0.05, 0.1], [0.2, 0.0]], [[0.0, -0.2], [0.0, 0.0]]]
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .road_profile import RoadProfile
+
+MIN_SPACING = 1e-6
+"""Smallest distance between two samples, m: far above the 1e-12 relative
+tolerance that puts an instant on the right side of a kink."""
+
+
+class PiecewiseLinearTracks:
+    """Two tracks through common sample distances.
+
+    Parameters
+    ----------
+    distances : array_like, shape (n,)
+        ``X_i``, travelled distance of each sample, m; strictly increasing by
+        at least :data:`MIN_SPACING`, finite (the caller validates, so that it
+        can name its own parameters; this class asserts).
+    heights : array_like, shape (2, n)
+        ``h_j,i``, m: row 0 the left track, row 1 the right.
+    speed : float
+        ``V``, m/s.
+    """
+
+    def __init__(self, distances, heights, speed):
+        x = np.ascontiguousarray(distances, dtype=float)
+        h = np.ascontiguousarray(heights, dtype=float)
+        assert x.ndim == 1 and x.size >= 2 and h.shape == (2, x.size)
+        assert np.all(np.diff(x) >= MIN_SPACING) and np.all(np.isfinite(h))
+        self.distances, self.heights, self.speed = x, h, float(speed)
+        slopes = np.diff(h, axis=1) / np.diff(x)  # (2, n - 1), m/m
+        # piece k = searchsorted(X, x, "right"): 0 before the first sample,
+        # k in 1..n-1 from sample k-1 on, n after the last sample
+        zero = np.zeros((2, 1))
+        self._origin_x = np.concatenate([x[:1], x])
+        self._origin_h = np.concatenate([h[:, :1], h], axis=1)
+        self._slope = np.concatenate([zero, slopes, zero], axis=1)
+        self.times = x / self.speed
+        self._origin_t = np.concatenate([self.times[:1], self.times])
+        self._rate = self._slope * self.speed
+        self._tol_x = 1e-12 * max(1.0, float(np.abs(x).max()))
+        self._tol_t = self._tol_x / self.speed
+        jumps = np.diff(self._slope, axis=1)  # (2, n): at each sample
+        kinks = self.times[(jumps != 0.0).any(axis=0)]
+        self._kinks = kinks[kinks > 0.0].tolist()
+
+    @property
+    def end_distance(self):
+        """Travelled distance of the last sample, m: flat continuation beyond."""
+        return float(self.distances[-1])
+
+    def kink_times(self):
+        """Instants ``T_i > 0`` (s) where some track's slope changes."""
+        return list(self._kinks)
+
+    def samples(self, t):
+        """``(2, 3, n)`` right-limit Taylor data ``r, dr/dt, d2r/dt2`` at ``t`` (n,)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        k = np.searchsorted(self.times, t + self._tol_t, side="right")
+        data = np.zeros((2, 3, t.size))
+        data[:, 1] = self._rate[:, k]
+        data[:, 0] = self._origin_h[:, k] + data[:, 1] * (t - self._origin_t[k])
+        return data
+
+    def heights_at(self, distances):
+        """``(2, n)`` heights at travelled ``distances`` (m); exact at the samples."""
+        x = np.atleast_1d(np.asarray(distances, dtype=float))
+        k = np.searchsorted(self.distances, x + self._tol_x, side="right")
+        return self._origin_h[:, k] + self._slope[:, k] * (x - self._origin_x[k])
+
+    def mirrored_heights(self):
+        """Heights with the two tracks swapped, shape (2, n)."""
+        return self.heights[::-1].copy()
+
+
+class SampledProfile(RoadProfile):
+    """A road profile held as :class:`PiecewiseLinearTracks` in ``self._tracks``.
+
+    Subclasses build ``_tracks`` in ``__post_init__``; the contract of
+    :class:`~galerkin.road_profile.RoadProfile` follows from it.
+    """
+
+    @property
+    def end_time(self):
+        """Instant the wheels pass the last sample, s (flat continuation after)."""
+        return self._tracks.end_distance / self.speed
+
+    @property
+    def sample_distances(self):
+        """Travelled distance of each sample, m."""
+        return self._tracks.distances.copy()
+
+    def kink_times(self):
+        return self._tracks.kink_times()
+
+    def polynomial(self, t):
+        return self._tracks.samples(np.array([float(t)]))[:, :, 0]
+
+    def samples(self, t):
+        if np.ndim(t) == 0:
+            return self.polynomial(t)
+        times = np.asarray(t, dtype=float)
+        return self._tracks.samples(times.ravel()).reshape((2, 3) + times.shape)
+
+    def heights_at(self, distances):
+        return self._tracks.heights_at(distances)
