@@ -14,7 +14,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
 import sys
+from pathlib import Path
+
+import numpy as np
 
 from . import __version__
 from .errors import ChatteringError, ParameterError
@@ -39,8 +44,9 @@ ROAD_OPTIONS = ("modes", "basis", "elements")
 
 def _add_model_options(parser, road_choices=None, road_default="galerkin"):
     road_choices = list(road_model_names()) if road_choices is None else list(road_choices)
-    parser.add_argument("--scenario", default="paper", choices=sorted(SCENARIOS),
-                        help="named scenario (default: paper, Sec. 4)")
+    parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
+                        help="named scenario (" + ", ".join(sorted(SCENARIOS))
+                             + "; default: paper, Sec. 4) or a scenario file (TOML)")
     parser.add_argument("--set", dest="assignments", action="append", default=[],
                         type=_assignment, metavar="NAME=VALUE",
                         help="change a scenario parameter, e.g. vehicle.body_mass=2000 "
@@ -118,7 +124,115 @@ def build_parser():
                      help="run only these studies (keys of verification.report.STUDIES)")
     rep.add_argument("--quiet", action="store_true", help="no progress on stderr")
     rep.set_defaults(handler=_report)
+    # scenario files: `simulate FILE` and the `scenario` command
+    sim.add_argument("file", nargs="?", default=None, metavar="FILE",
+                     help="scenario file (TOML) to run; the same as --scenario FILE")
+    _add_scenario_command(commands)
     return parser
+
+
+def _add_scenario_command(commands):
+    """``halfcar scenario show|check|profile``."""
+    scen = commands.add_parser(
+        "scenario", help="show a scenario as TOML, check a scenario file, or export its "
+                         "road profile")
+    actions = scen.add_subparsers(dest="scenario_command", required=True)
+    show = actions.add_parser("show", help="print the complete, resolved scenario as TOML "
+                                           "(every parameter, units as comments)")
+    show.add_argument("source", metavar="NAME|FILE", help="named scenario or scenario file")
+    check = actions.add_parser("check", help="read and check a scenario file (exit 0 if it "
+                                             "is valid, 2 if not)")
+    check.add_argument("source", metavar="FILE", help="scenario file (TOML)")
+    profile = actions.add_parser(
+        "profile", help="write the road profile as the vehicle meets it over the run: CSV "
+                        "distance_m,left_m,right_m")
+    profile.add_argument("source", metavar="NAME|FILE", help="named scenario or scenario file")
+    profile.add_argument("--spacing", type=float, default=0.01, metavar="DX",
+                         help="distance between rows, m (default 0.01)")
+    profile.add_argument("--out", default="-", metavar="CSV",
+                         help="output file (default: standard output)")
+    for action, handler in ((show, _scenario_show), (check, _scenario_check),
+                            (profile, _scenario_profile)):
+        action.add_argument("--set", dest="assignments", action="append", default=[],
+                            type=_assignment, metavar="NAME=VALUE",
+                            help="change a scenario parameter (repeatable)")
+        action.set_defaults(handler=handler)
+
+
+def scenario_source(text):
+    """The scenario named ``text`` (:data:`~galerkin.scenario.SCENARIOS`) or read
+    from the scenario file ``text``."""
+    from .scenario_file import read_scenario
+
+    if text in SCENARIOS:
+        return named_scenario(text)
+    if text.endswith(".toml") or os.path.isfile(text):
+        return read_scenario(Path(text))
+    raise ParameterError("--scenario", text, "a named scenario (" + ", ".join(sorted(SCENARIOS))
+                         + ") or a scenario file (.toml)")
+
+
+def _chosen_scenario(arguments):
+    """The scenario of ``--scenario`` or of the positional FILE (default: paper)."""
+    file = getattr(arguments, "file", None)
+    if file is not None and arguments.scenario is not None:
+        raise ParameterError("FILE", file, f"given once: FILE or --scenario, not both "
+                                           f"(--scenario {arguments.scenario})")
+    return scenario_source(file or arguments.scenario or "paper")
+
+
+def _sourced_scenario(arguments):
+    scenario = scenario_source(arguments.source)
+    changes = dict(arguments.assignments)
+    return scenario.replace(**changes) if changes else scenario
+
+
+def _scenario_show(arguments):
+    sys.stdout.write(_sourced_scenario(arguments).to_toml())
+    return 0
+
+
+def _scenario_check(arguments):
+    if arguments.source in SCENARIOS:
+        raise ParameterError("FILE", arguments.source,
+                             "a scenario file (named scenarios are valid: use scenario show)")
+    scenario = _sourced_scenario(arguments)
+    run, profile = scenario.run, scenario.profile
+    kinks = [t for t in profile.kink_times() if t <= run.duration]
+    print(f"{arguments.source}: valid: scenario {scenario.name!r}, profile "
+          f"{profile.kind} ({len(kinks)} slope changes in the run of {run.duration:g} s)")
+    end = getattr(profile, "end_time", None)
+    if end is not None and end < run.duration:
+        print(f"  note: the wheels pass the end of the profile at t = {end:.6g} s; the road is "
+              f"level after it (flat continuation)")
+    spacing = getattr(profile, "track_spacing", None)
+    track = 2.0 * scenario.vehicle.wheel_half_track
+    if getattr(profile, "tracks", None) == "correlated" and spacing != track:
+        print(f"  note: profile.track_spacing = {spacing:g} m, the vehicle's tracks are "
+              f"2 b = {track:g} m apart")
+    return 0
+
+
+def _scenario_profile(arguments):
+    from .road_profile_measured import write_profile_csv
+
+    scenario = _sourced_scenario(arguments)
+    spacing = arguments.spacing
+    profile = scenario.profile
+    length = profile.speed * scenario.run.duration
+    if not (spacing > 0 and length / spacing <= 1e7):
+        raise ParameterError("--spacing", spacing,
+                             f"a positive distance, at least {length / 1e7:g} m (at most 1e7 "
+                             f"rows over the {length:g} m of the run)")
+    distances = np.arange(int(math.floor(length / spacing * (1 + 1e-12))) + 1) * spacing
+    heights = profile.heights_at(distances)
+    if arguments.out == "-":
+        write_profile_csv(sys.stdout, distances, heights)
+    else:
+        write_profile_csv(arguments.out, distances, heights)
+        print(f"wrote {arguments.out} ({distances.size} rows, {length:g} m at "
+              f"{profile.speed:g} m/s)", file=sys.stderr)
+    return 0
 
 
 def _report(arguments):
@@ -141,7 +255,7 @@ def _report(arguments):
 
 def scenario_from_arguments(arguments):
     """Scenario named on the command line with its ``--set`` and ``--dt`` changes."""
-    scenario = named_scenario(arguments.scenario)
+    scenario = _chosen_scenario(arguments)
     changes = dict(arguments.assignments)
     if arguments.dt is not None:
         changes["run.time_step"] = arguments.dt

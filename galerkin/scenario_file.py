@@ -1,0 +1,408 @@
+"""Scenario files in TOML: reading, checking and writing.
+
+Layout (see ``docs/scenarios.md`` for a complete example): top-level
+``name`` and ``base``, and the tables ``[vehicle]``, ``[road_beam]``,
+``[profile]`` and ``[run]``, whose keys are the fields of the records of
+:mod:`galerkin.scenario`. ``[profile]`` has a ``kind`` (:data:`PROFILE_KINDS`)
+and the fields of that profile; a feature sequence lists its features as
+``[[profile.features]]`` tables, each with a ``type`` (:data:`FEATURE_TYPES
+<galerkin.road_profile.FEATURE_TYPES>`).
+
+* With ``base = "paper"`` or ``base = "flat"`` the file starts from that
+  named scenario and changes what it gives; a ``[profile]`` of another kind
+  starts from that kind's defaults.
+* Without ``base`` the file gives everything: every table and every key
+  (except the optional keys of :data:`OPTIONAL`), as :func:`scenario_to_toml`
+  writes it.
+* Every feature gives all its keys (``down_length`` of a table is optional).
+* A relative ``path`` of a measured profile is relative to the file's folder.
+
+Errors are :class:`ScenarioFileError` (a
+:class:`~galerkin.errors.ParameterError`): the file and, where known, the
+line, then the key, its value and what is allowed; an unknown key comes
+with the closest valid key.
+
+Writing: :func:`scenario_to_toml` gives the complete, resolved scenario with
+every parameter and its unit as a comment; floats are written as ``repr``,
+so reading it back gives an equal scenario. Values are formatted by
+``tomli_w`` (strings escaped by it); the layout and comments are added here.
+
+>>> from galerkin.scenario import paper_scenario
+>>> text = scenario_to_toml(paper_scenario())
+>>> read_scenario(text) == paper_scenario()
+True
+>>> read_scenario('base = "paper"\\n[vehicle]\\nbody_mas = 2000.0\\n')
+Traceback (most recent call last):
+...
+galerkin.scenario_file.ScenarioFileError: <text>:3: vehicle.body_mas = 2000.0 is not allowed: a known key: did you mean 'body_mass'? ...
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+import re
+import tomllib
+from dataclasses import fields
+from pathlib import Path
+
+import tomli_w
+
+from .errors import ParameterError
+from .road_profile import FEATURE_TYPES, TRACKS, FeatureSequence, FlatRoad, ParabolicBumps, Table
+from .road_profile_iso import ISO8608Profile, ROAD_CLASSES, TRACK_MODES
+from .road_profile_measured import MeasuredProfile
+from .scenario import (PRESSURE_DISTRIBUTIONS, SCENARIOS, RoadBeam, RunControls, Scenario,
+                       Vehicle, named_scenario)
+
+PROFILE_KINDS = {cls.kind: cls for cls in (FlatRoad, ParabolicBumps, FeatureSequence,
+                                           MeasuredProfile, ISO8608Profile)}
+"""Profile classes by their ``kind`` in scenario files."""
+
+RECORDS = {"vehicle": Vehicle, "road_beam": RoadBeam, "run": RunControls}
+TOP_LEVEL = ("name", "base", "vehicle", "road_beam", "profile", "run")
+
+OPTIONAL = {Table: ("down_length",), ISO8608Profile: ("road_class", "gd_n0")}
+"""Keys that a complete file may leave out: a table's ``down_length`` (then
+equal to ``ramp_length``) and one of ``road_class``, ``gd_n0``."""
+
+CHOICES = {"pressure_distribution": ", ".join(PRESSURE_DISTRIBUTIONS),
+           "track": ", ".join(TRACKS), "tracks": ", ".join(TRACK_MODES),
+           "road_class": ", ".join(ROAD_CLASSES), "kind": ", ".join(PROFILE_KINDS),
+           "type": ", ".join(FEATURE_TYPES),
+           "path": "CSV file: distance_m,left_m,right_m", "seed": "integer"}
+"""Comments for keys without a unit: what they may be."""
+
+COMPLETE = 'a file without base gives every key (or starts from base = "paper" or "flat")'
+
+_HEADER = re.compile(r"^\s*\[(\[)?\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
+
+
+class ScenarioFileError(ParameterError):
+    """A scenario file that cannot be used: where, which key, what is allowed.
+
+    Attributes
+    ----------
+    source : str
+        The file (``"<text>"`` for TOML text).
+    line : int or None
+        Line of the problem, where it can be found.
+    """
+
+    def __init__(self, source, line, name, value, allowed, message=None):
+        super().__init__(name, value, allowed)
+        self.source, self.line = source, line
+        self.detail = message or ParameterError.__str__(self)
+
+    def __str__(self):
+        where = self.source if self.line is None else f"{self.source}:{self.line}"
+        return f"{where}: {self.detail}"
+
+
+def _load(source):
+    """``(text, origin, directory, stem)`` of a path or of TOML text."""
+    is_path = isinstance(source, os.PathLike) or (
+        isinstance(source, str) and "\n" not in source and "=" not in source
+        and (source.endswith(".toml") or os.path.isfile(source)))
+    if is_path:
+        path = os.fspath(source)
+        try:
+            with open(path, encoding="utf-8") as stream:
+                text = stream.read()
+        except (OSError, UnicodeDecodeError) as error:
+            reason = getattr(error, "strerror", None) or str(error)
+            raise ScenarioFileError(path, None, "scenario file", path,
+                                    f"a readable UTF-8 TOML file ({reason})") from None
+        return text, path, os.path.dirname(os.path.abspath(path)), Path(path).stem
+    if isinstance(source, str):
+        return source, "<text>", os.getcwd(), None
+    raise ParameterError("scenario source", source, "a path or TOML text")
+
+
+def read_scenario(source):
+    """The :class:`~galerkin.scenario.Scenario` of a TOML file or text.
+
+    Parameters
+    ----------
+    source : str or os.PathLike
+        A path (a ``PathLike``, or a one-line string that ends in ``.toml``
+        or names an existing file), else TOML text.
+
+    Raises
+    ------
+    ScenarioFileError
+        Syntax error (file and line), unknown key (with the closest valid
+        key), missing key, wrong type or value (the key and what is allowed).
+    """
+    text, origin, directory, stem = _load(source)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        message = str(error)
+        found = re.search(r"at line (\d+)", message)
+        line = int(found.group(1)) if found else len(text.splitlines()) or 1
+        lines = text.splitlines()
+        shown = lines[line - 1].strip() if 0 < line <= len(lines) else ""
+        raise ScenarioFileError(origin, line, "TOML", shown, "valid TOML",
+                                message=f"invalid TOML: {message}"
+                                + (f": {shown!r}" if shown else "")) from None
+    return _Reader(text, origin, directory).scenario(data, stem)
+
+
+class _Reader:
+    """Builds a scenario from parsed TOML, naming file, line and key on errors."""
+
+    def __init__(self, text, origin, directory):
+        self.lines = text.splitlines()
+        self.origin, self.directory = origin, directory
+
+    # -- locating and reporting --------------------------------------------
+    def line_of(self, table, key=None, occurrence=None):
+        """Line of ``key`` in ``[table]`` (the ``occurrence``-th ``[[table]]``), or None."""
+        current, counts = "", {}
+        for number, line in enumerate(self.lines, 1):
+            header = _HEADER.match(line)
+            if header:
+                current = header.group(2).replace(" ", "").replace('"', "")
+                if header.group(1):
+                    counts[current] = counts.get(current, 0) + 1
+                if key is None and current == table and occurrence in (None, counts.get(current)):
+                    return number
+                continue
+            if current == table and occurrence in (None, counts.get(current)) and key and \
+                    re.match(rf'^\s*"?{re.escape(key)}"?\s*=', line):
+                return number
+        return None
+
+    def fail(self, name, value, allowed, table, key=None, occurrence=None, message=None):
+        raise ScenarioFileError(self.origin, self.line_of(table, key, occurrence), name,
+                                value, allowed, message=message)
+
+    def missing(self, name, table, occurrence=None, what=None):
+        what = what or COMPLETE
+        self.fail(name, None, what, table, None, occurrence,
+                  message=f"{name} is missing: {what}")
+
+    def located(self, error, table=None, occurrence=None, rename=None):
+        """A record's ParameterError with the file and line added."""
+        name = error.name if rename is None else rename(error.name)
+        if table is None:
+            table = name.rsplit(".", 1)[0] if "." in name else ""
+        key = name.rsplit(".", 1)[-1]
+        return ScenarioFileError(self.origin, self.line_of(table, key, occurrence), name,
+                                 error.value, error.allowed)
+
+    def keys(self, table, known, table_name, prefix, occurrence=None):
+        """Refuse unknown keys, naming the closest known one."""
+        for key, value in table.items():
+            if key not in known:
+                closest = difflib.get_close_matches(key, known, n=1, cutoff=0.0)
+                self.fail(f"{prefix}{key}", value,
+                          f"a known key: did you mean {closest[0]!r}? (keys of "
+                          f"[{table_name or 'top level'}]: {', '.join(known)})",
+                          table_name, key, occurrence)
+
+    def typed(self, cls, field, value, name, table, occurrence=None):
+        """``value`` checked against the type of ``cls``'s field (TOML types)."""
+        kind = field.type
+        unit = cls._units.get(field.name) or CHOICES.get(field.name, "")
+        if kind == "float":
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                self.fail(name, value, "a number" + (f" ({unit})" if unit else ""),
+                          table, field.name, occurrence)
+            return float(value)
+        if kind == "int":
+            if isinstance(value, bool) or not isinstance(value, int):
+                self.fail(name, value, "an integer", table, field.name, occurrence)
+            return value
+        if kind == "str":
+            if not isinstance(value, str):
+                self.fail(name, value, "a string" + (f": {unit}" if unit else ""),
+                          table, field.name, occurrence)
+            return value
+        raise AssertionError(f"field type {kind!r} of {name} not handled")
+
+    # -- building --------------------------------------------------------------
+    def scenario(self, data, stem):
+        self.keys(data, TOP_LEVEL, "", "")
+        base = data.get("base")
+        start = None
+        if base is not None:
+            if base not in SCENARIOS:
+                self.fail("base", base, "one of " + ", ".join(f'"{s}"' for s in SCENARIOS),
+                          "", "base")
+            start = named_scenario(base)
+        name = data.get("name", stem or (start.name if start else "custom"))
+        if not isinstance(name, str):
+            self.fail("name", name, "a string", "", "name")
+        sections = {section: self.record(cls, data.get(section), section,
+                                         start and getattr(start, section))
+                    for section, cls in RECORDS.items()}
+        sections["profile"] = self.profile(data.get("profile"), start and start.profile)
+        try:
+            return Scenario(name=name, **sections)
+        except ParameterError as error:
+            raise self.located(error) from None
+
+    def table(self, value, name):
+        if value is not None and not isinstance(value, dict):
+            self.fail(name, value, f"a table [{name}]", "", name)
+        return value
+
+    def record(self, cls, table, section, base_record):
+        table = self.table(table, section)
+        if table is None:
+            if base_record is None:
+                self.missing(f"[{section}]", "")
+            return base_record
+        self.keys(table, [f.name for f in fields(cls)], section, f"{section}.")
+        values = {}
+        for field in fields(cls):
+            if field.name in table:
+                values[field.name] = self.typed(cls, field, table[field.name],
+                                                f"{section}.{field.name}", section)
+            elif base_record is None and field.name not in OPTIONAL.get(cls, ()):
+                self.missing(f"{section}.{field.name}", section)
+        try:
+            return base_record.replace(**values) if base_record is not None else cls(**values)
+        except ParameterError as error:
+            raise self.located(error, section) from None
+
+    def profile(self, table, base_profile):
+        table = self.table(table, "profile")
+        if table is None:
+            if base_profile is None:
+                self.missing("[profile]", "")
+            return base_profile
+        kind = table.get("kind")
+        if kind is None:
+            if base_profile is None:
+                self.missing("profile.kind", "profile")
+            cls, start = type(base_profile), base_profile
+        else:
+            if kind not in PROFILE_KINDS:
+                closest = difflib.get_close_matches(str(kind), PROFILE_KINDS, n=1, cutoff=0.0)
+                self.fail("profile.kind", kind, f"one of {', '.join(PROFILE_KINDS)} "
+                          f"(did you mean {closest[0]!r}?)", "profile", "kind")
+            cls = PROFILE_KINDS[kind]
+            start = base_profile if type(base_profile) is cls else None
+        complete = base_profile is None
+        names = [f.name for f in fields(cls)]
+        self.keys(table, ["kind"] + names, "profile", "profile.")
+        values = {}
+        for field in fields(cls):
+            key = field.name
+            if key not in table:
+                required = (complete and key not in OPTIONAL.get(cls, ())) or (
+                    start is None and key in ("path", "features"))
+                if required:
+                    self.missing(f"profile.{key}", "profile", what=(
+                        COMPLETE if complete else f"a {cls.kind!r} profile gives it"))
+                continue
+            if key == "features":
+                values[key] = self.features(table[key])
+            elif key == "path":
+                path = self.typed(cls, field, table[key], "profile.path", "profile")
+                values[key] = path if os.path.isabs(path) else os.path.join(self.directory,
+                                                                            path)
+            else:
+                values[key] = self.typed(cls, field, table[key], f"profile.{key}", "profile")
+        if cls is ISO8608Profile and complete and not {"road_class", "gd_n0"} & set(table):
+            self.missing("profile.road_class", "profile",
+                         what="a complete file gives road_class or gd_n0 (or both)")
+        try:
+            return start.replace(**values) if start is not None else cls(**values)
+        except ParameterError as error:
+            raise self.located(error, "profile") from None
+
+    def features(self, value):
+        if not isinstance(value, list) or not all(isinstance(item, dict) for item in value):
+            self.fail("profile.features", value,
+                      "an array of tables [[profile.features]] (or features = [])",
+                      "profile", "features")
+        built = []
+        for index, table in enumerate(value, 1):
+            prefix = f"profile.features[{index}]"
+            kind = table.get("type")
+            if kind is None:
+                self.missing(f"{prefix}.type", "profile.features", index,
+                             what="every feature has a type: " + ", ".join(FEATURE_TYPES))
+            if kind not in FEATURE_TYPES:
+                closest = difflib.get_close_matches(str(kind), FEATURE_TYPES, n=1, cutoff=0.0)
+                self.fail(f"{prefix}.type", kind, f"one of {', '.join(FEATURE_TYPES)} "
+                          f"(did you mean {closest[0]!r}?)", "profile.features", "type", index)
+            cls = FEATURE_TYPES[kind]
+            self.keys(table, ["type"] + [f.name for f in fields(cls)], "profile.features",
+                      f"{prefix}.", index)
+            values = {}
+            for field in fields(cls):
+                if field.name in table:
+                    values[field.name] = self.typed(cls, field, table[field.name],
+                                                    f"{prefix}.{field.name}",
+                                                    "profile.features", index)
+                elif field.name not in OPTIONAL.get(cls, ()):
+                    self.missing(f"{prefix}.{field.name}", "profile.features", index,
+                                 what=f"every {kind} gives " + ", ".join(
+                                     f.name for f in fields(cls)
+                                     if f.name not in OPTIONAL.get(cls, ())))
+            try:
+                built.append(cls(**values))
+            except ParameterError as error:
+                raise self.located(error, "profile.features", index,
+                                   rename=lambda n: n.replace("feature.", f"{prefix}.", 1)) \
+                    from None
+        return tuple(built)
+
+
+# ---------------------------------------------------------------------------
+# writing
+# ---------------------------------------------------------------------------
+COMMENT_COLUMN = 44
+
+
+def _value(value):
+    """A TOML literal, formatted by ``tomli_w`` (floats as ``repr``)."""
+    return tomli_w.dumps({"v": value})[len("v = "):-1]
+
+
+def _line(key, value, comment):
+    text = f"{key} = {_value(value)}"
+    return f"{text.ljust(COMMENT_COLUMN - 1)} # {comment}" if comment else text
+
+
+def _comment(record, key):
+    return record._units.get(key) or CHOICES.get(key, "")
+
+
+def _pairs(record, skip=()):
+    return [_line(f.name, getattr(record, f.name), _comment(record, f.name))
+            for f in fields(record) if f.name not in skip]
+
+
+def scenario_to_toml(scenario):
+    """The complete scenario as TOML text: every parameter, units as comments.
+
+    Reading it back (:func:`read_scenario`) gives an equal scenario.
+    """
+    lines = ["# halfcar scenario: complete (every parameter, SI units in the comments);",
+             "# read with Scenario.from_toml or run with: halfcar simulate FILE",
+             _line("name", scenario.name, ""), ""]
+    for section in ("vehicle", "road_beam"):
+        lines += [f"[{section}]"] + _pairs(getattr(scenario, section)) + [""]
+    profile = scenario.profile
+    lines += ["[profile]", _line("kind", profile.kind, CHOICES["kind"])]
+    if isinstance(profile, FeatureSequence):
+        lines += _pairs(profile, skip=("features",))
+        if not profile.features:
+            lines.append(_line("features", [], "none: an even road"))
+        lines.append("")
+        for feature in profile.features:
+            lines += ["[[profile.features]]", _line("type", feature.type, CHOICES["type"])]
+            lines += _pairs(feature) + [""]
+    else:
+        lines += _pairs(profile) + [""]
+    lines += ["[run]"] + _pairs(scenario.run)
+    return "\n".join(lines) + "\n"
+
+
+__all__ = ["read_scenario", "scenario_to_toml", "ScenarioFileError", "PROFILE_KINDS"]
