@@ -23,8 +23,10 @@ with ``HYPOTHESIS_PROFILE=thorough`` (300 examples per property).
 
 from __future__ import annotations
 
+import atexit
 import dataclasses
 import hashlib
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -40,7 +42,8 @@ from galerkin.road_profile_iso import ISO8608Profile, ROAD_CLASSES, TRACK_MODES
 from galerkin.road_profile_measured import MeasuredProfile, write_profile_csv
 
 CSV_FOLDER = Path(tempfile.mkdtemp(prefix="halfcar-properties-"))
-"""Where drawn measured profiles are written (one file per content)."""
+"""Where drawn measured profiles are written (one file per content; removed at exit)."""
+atexit.register(shutil.rmtree, CSV_FOLDER, ignore_errors=True)
 
 
 def floats(lo, hi):
