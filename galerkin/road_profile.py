@@ -171,12 +171,6 @@ class Feature(Record):
         """``[(form, start, length, a, b), ...]``, consecutive, in metres."""
         raise NotImplementedError
 
-    @property
-    def end(self):
-        """Distance travelled where the feature ends, m."""
-        _, start, length, _, _ = self.pieces()[-1]
-        return start + length
-
     def as_dict(self):
         """Field values with the feature's ``type`` first."""
         return {"type": self.type} | super().as_dict()
@@ -338,7 +332,7 @@ class _Pieces:
                 np.where(self.parabola, self.a * xi * (self.length - xi), self.a + self.b * xi),
                 np.where(self.parabola, self.a * (self.length - 2.0 * xi) * speed,
                          self.b * speed),
-                np.where(self.parabola, -2.0 * self.a * speed**2, 0.0 * xi))
+                np.where(self.parabola, -2.0 * self.a * speed**2, 0.0))
             for i, part in enumerate(parts):
                 part = np.where(on, part, 0.0)
                 for j, rows in enumerate(self.rows):
