@@ -1,12 +1,14 @@
 """Natural frequencies of the cubic-Hermite FE road against the exact PDE values.
 
 Exact: ``omega_n^2 = (k_S + (E I / b_B) (n pi / L)^4) / (rho h_B)`` for the
-simply supported beam on a Kelvin foundation (MODEL_NOTES 3). The FE rows are
+simply supported beam on a Kelvin foundation (MODEL_NOTES 3;
+:func:`verification.references.beam_frequencies`). The FE rows are
 per unit length (``K = E I B + k_S b_B G``, ``M = rho h_B b_B G``); the ratio
 is the same.
 
 The generalised problem ``K v = omega^2 M v`` is solved with
-``scipy.sparse.linalg.eigsh`` in shift-invert mode about 0. Dense
+``scipy.sparse.linalg.eigsh`` in shift-invert mode about 0, from a fixed start
+vector (:func:`verification.references.fem_frequencies`). Dense
 ``scipy.linalg.eigh`` is *not* used for the fits: its relative error on the
 lowest frequencies grows with the spectral spread of the pencil, measured
 1e-11 at 16 elements but 1e-6 at 128 and 1e-5 at 256 on this beam, while
@@ -16,30 +18,23 @@ shift-invert stays at ~1e-10 up to 256 elements.
 import numpy as np
 import pytest
 import scipy.linalg as sla
-import scipy.sparse.linalg as spla
 
 from galerkin.scenario import paper_scenario
 from fem_reference.mesh import interval_element_counts, mandatory_nodes, patch_points, subdivide
 from fem_reference.road_model_fem import fem_road, fem_road_on_nodes
+from verification.references import beam_frequencies, fem_frequencies
 
 SCENARIO = paper_scenario()
 BEAM = SCENARIO.road_beam
 LENGTH = BEAM.length
 MODES = np.arange(1, 6)
+EXACT = beam_frequencies(BEAM, MODES)
+"""omega_n, rad/s, n = 1..5: the reference of every test here."""
 
 
-def exact_frequencies(modes=MODES):
-    """omega_n, rad/s, of the beam PDE (MODEL_NOTES 3)."""
-    kappa = modes * np.pi / LENGTH
-    return np.sqrt((BEAM.foundation_stiffness + BEAM.bending_stiffness_per_width * kappa**4)
-                   / BEAM.mass_per_area)
-
-
-def lowest_frequencies(road, count=5):
-    """The ``count`` lowest FE natural frequencies, rad/s (sparse shift-invert)."""
-    values = spla.eigsh(road.stiffness.tocsc(), k=count, M=road.mass.tocsc(), sigma=0.0,
-                        which="LM", return_eigenvectors=False)
-    return np.sqrt(np.sort(values))
+def relative_errors(road):
+    """``omega_FE / omega - 1`` of the five lowest modes of ``road``."""
+    return fem_frequencies(road, MODES.size) / EXACT - 1.0
 
 
 def observed_order(sizes, errors):
@@ -54,10 +49,10 @@ def self_similar_family(base, factors):
     return [subdivide(breaks, counts * k) for k in factors]
 
 
-def test_exact_frequencies_of_the_paper_beam():
+def test_beam_frequencies_of_the_paper_beam():
     """The reference values themselves (rad/s): all five lie within 20 % of
     sqrt(k_S / (rho h_B)) = 196.0 rad/s - the foundation dominates."""
-    assert exact_frequencies() == pytest.approx(
+    assert EXACT == pytest.approx(
         [196.0246, 197.0038, 201.1916, 212.0559, 233.3118], rel=1e-6)
 
 
@@ -67,7 +62,7 @@ def family_errors():
     sizes, errors = [], []
     for nodes in self_similar_family(16, [2, 3, 4, 6]):
         road = fem_road_on_nodes(SCENARIO, nodes)
-        errors.append(lowest_frequencies(road) / exact_frequencies() - 1.0)
+        errors.append(relative_errors(road))
         sizes.append(np.diff(nodes).max())
     return np.array(sizes), np.array(errors)
 
@@ -97,8 +92,7 @@ def test_first_frequency_is_at_round_off_already(family_errors):
     _, errors = family_errors
     assert np.all(abs(errors[:, 0]) < 3e-10)
     road = fem_road(SCENARIO, 16)
-    assert lowest_frequencies(road)[0] / exact_frequencies()[0] - 1.0 == pytest.approx(
-        1.89e-9, rel=0.02)
+    assert relative_errors(road)[0] == pytest.approx(1.89e-9, rel=0.02)
 
 
 def test_fem_road_rule_meshes():
@@ -106,8 +100,8 @@ def test_fem_road_rule_meshes():
     2.8e-12, 8.0e-10, 1.77e-8, 1.72e-7, 8.11e-7 for n = 1..5. Bounds 1e-10
     (round-off, n = 1) and 1.2 x the measured values for n = 2..5; and each
     frequency error falls from 32 to 64 elements (n = 2..5)."""
-    errors64 = lowest_frequencies(fem_road(SCENARIO, 64)) / exact_frequencies() - 1.0
-    errors32 = lowest_frequencies(fem_road(SCENARIO, 32)) / exact_frequencies() - 1.0
+    errors64 = relative_errors(fem_road(SCENARIO, 64))
+    errors32 = relative_errors(fem_road(SCENARIO, 32))
     assert abs(errors64[0]) < 1e-10
     assert np.all(errors64[1:] > 0.0)
     assert np.all(errors64[1:] < 1.2 * np.array([8.0e-10, 1.77e-8, 1.72e-7, 8.11e-7]))
@@ -120,7 +114,7 @@ def test_dense_and_sparse_eigensolvers_agree_on_a_small_mesh():
     road = fem_road(SCENARIO, 16)
     dense = np.sqrt(sla.eigh(road.stiffness.toarray(), road.mass.toarray(),
                              eigvals_only=True, subset_by_index=[0, 4]))
-    assert dense == pytest.approx(lowest_frequencies(road), rel=1e-10)
+    assert dense == pytest.approx(fem_frequencies(road, MODES.size), rel=1e-10)
 
 
 def test_damping_is_proportional_to_mass():
@@ -131,5 +125,6 @@ def test_damping_is_proportional_to_mass():
     ratio = BEAM.foundation_damping / BEAM.mass_per_area
     difference = road.damping - ratio * road.mass
     assert abs(difference).max() <= 1e-15 * abs(road.damping).max()
-    zeta_1 = BEAM.foundation_damping / (2 * BEAM.mass_per_area * lowest_frequencies(road)[0])
+    omega_1 = fem_frequencies(road, MODES.size)[0]
+    zeta_1 = BEAM.foundation_damping / (2 * BEAM.mass_per_area * omega_1)
     assert zeta_1 == pytest.approx(0.0612, rel=1e-3)

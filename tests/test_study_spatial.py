@@ -18,9 +18,10 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from galerkin.scenario import paper_scenario  # noqa: E402
 from verification.study import StudyResult  # noqa: E402
-from verification.study_spatial import (EXACT_TERMS, QUICK, analyse_sequence,  # noqa: E402
-                                        exact_first_bump_peak_force, exact_frequencies,
-                                        exact_static_terms, spatial_study, tail_sums)
+from verification.references import (EXACT_TERMS, beam_frequencies,  # noqa: E402
+                                     exact_first_bump_peak_force, exact_static_terms)
+from verification.study_spatial import (QUICK, analyse_sequence, spatial_study,  # noqa: E402
+                                        tail_sums)
 
 
 @pytest.fixture(scope="module")
@@ -127,12 +128,15 @@ def test_exact_peak_force_is_static_plus_damper_jump():
     assert value == pytest.approx(expected, rel=1e-14)
 
 
-def test_exact_frequencies_closed_form():
+def test_beam_frequencies_closed_form():
+    """Scalar and array mode numbers give the closed form to round-off (1e-15)."""
     beam = paper_scenario().road_beam
-    omega = exact_frequencies(beam, 3)
+    omega = beam_frequencies(beam, np.arange(1, 4))
     expected = math.sqrt((beam.foundation_stiffness + beam.bending_stiffness_per_width
                           * (3 * math.pi / beam.length) ** 4) / beam.mass_per_area)
+    assert omega.shape == (3,)
     assert omega[2] == pytest.approx(expected, rel=1e-15)
+    assert float(beam_frequencies(beam, 3)) == pytest.approx(expected, rel=1e-15)
 
 
 def test_analyse_sequence_uses_the_extrapolate_in_the_asymptotic_range():

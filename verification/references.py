@@ -1,0 +1,479 @@
+"""Independent references of the verification studies and tests, each written once.
+
+A reference is only worth something if it does not share the code it checks.
+Each function here says what it is independent of:
+
+Closed forms (no solver code at all)
+    :func:`beam_frequencies` - natural frequencies of the simply supported
+    beam on a Kelvin foundation; :func:`exact_static_terms` - the exact sine
+    series of the static road problem; :func:`exact_first_bump_peak_force` -
+    the tyre force just after the first bump starts; :func:`hetenyi_midspan`
+    and :func:`sine_series_midspan` - a midspan point load on a beam on a
+    Winkler foundation; :func:`static_tyre_force` - Eq. (52).
+Written out from the paper's equations
+    :func:`vehicle_only_reference` - Eqs. (7), (8), (22), (23) (rigid road,
+    bilateral tyres) integrated by DOP853, independent of the solver's
+    assembly.
+A generic solver on the solver's assembled system
+    :func:`solve_ivp_reference` - :func:`scipy.integrate.solve_ivp` with
+    event location on the verifying values, restarted at every contact switch
+    and at every road-slope kink. It shares the assembly (``M``, ``C(s)``,
+    ``K(s)``, ``F(t, s)`` of :class:`~galerkin.system.CoupledSystem`) but not
+    the time integration, the switch detection and location or the kink
+    handling, so it checks the integrators; the assembly has references of its
+    own (the closed forms above and ``tests/test_hand_derived.py``).
+    :func:`fem_frequencies` - the FE road's lowest frequencies by a generic
+    sparse eigen-solve of the road model's own ``M, K``, to be compared with
+    :func:`beam_frequencies`.
+
+>>> from galerkin.scenario import paper_scenario
+>>> beam = paper_scenario().road_beam
+>>> [round(float(w), 4) for w in beam_frequencies(beam, [1, 2])]
+[196.0246, 197.0038]
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.integrate import solve_ivp
+
+from galerkin.contact import verifying_value
+from galerkin.integrators import Switch, separation_intervals
+from galerkin.road_models import build_road
+from galerkin.road_profile import WHEELS
+from galerkin.static import static_state
+from galerkin.system import CoupledSystem
+
+EXACT_TERMS = 2_000_000
+"""Terms of the exact static sine series. The terms fall like ``n**-5``; the
+tail beyond this many terms is below ``1e-28`` m, far below round-off."""
+
+IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
+"""``solve_ivp`` methods that use a Jacobian; :func:`solve_ivp_reference` gives
+them the exact one (constant in each contact state)."""
+
+MAX_REFERENCE_SWITCHES = 10_000
+"""A :func:`solve_ivp_reference` run with more contact switches stops with an error
+(chattering: a wheel that switches back at once)."""
+
+
+# --- beam and road closed forms ---------------------------------------------------------
+
+def beam_frequencies(beam, mode_numbers):
+    """Natural frequencies of the simply supported beam on a Kelvin foundation.
+
+    ``omega_n^2 = (k_S + (EI/b_B)(n pi/L)^4) / (rho h_B)``: the sine modes
+    ``sin(n pi y / L)`` are the exact modes of the beam equation (Eq. 17).
+
+    Parameters
+    ----------
+    beam : RoadBeam
+    mode_numbers : int or array_like of int
+        ``n >= 1``, e.g. ``np.arange(1, 6)``.
+
+    Returns
+    -------
+    float or ndarray
+        ``omega_n``, rad/s, same shape as ``mode_numbers``.
+    """
+    kappa = np.asarray(mode_numbers) * np.pi / beam.length
+    return np.sqrt((beam.foundation_stiffness + beam.bending_stiffness_per_width * kappa**4)
+                   / beam.mass_per_area)
+
+
+def static_tyre_force(scenario):
+    """Static tyre force of each wheel, ``(M_b + M_c) g / 2`` (Eq. 52), N."""
+    vehicle = scenario.vehicle
+    return 0.5 * (vehicle.body_mass + vehicle.axle_mass) * scenario.run.gravity
+
+
+def exact_static_terms(scenario, terms=EXACT_TERMS):
+    """Terms of the exact static road deflection under each wheel.
+
+    The static beam problem (Eq. 17 with the time derivatives dropped),
+    ``k_S w + (EI/b_B) w'''' = -rho g h_B - sum_j F/(b_B b_L) [patch j]``,
+    has the exact solution ``w = sum_n a_n sin(n pi y / L)`` with
+    ``a_n = (2/L) int_0^L p sin(n pi y/L) dy / H_n``,
+    ``H_n = k_S + (EI/b_B)(n pi/L)^4``; the integrals are
+    ``int_0^L sin = 2L/(n pi)`` (odd n, 0 even n) and
+    ``int_patch sin = (2L/(n pi)) sin(n pi y_D/L) sin(n pi b_L/(2L))``.
+    The static tyre force ``F`` is :func:`static_tyre_force`.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    terms : int
+        Number of terms ``n = 1..terms``.
+
+    Returns
+    -------
+    ndarray, shape (2, terms)
+        ``t[j, n-1] = a_n sin(n pi y_Dj / L)``, m.
+    """
+    beam, vehicle = scenario.road_beam, scenario.vehicle
+    length, g = beam.length, scenario.run.gravity
+    n = np.arange(1, terms + 1, dtype=float)
+    kappa = n * np.pi / length
+    modal_stiffness = beam.foundation_stiffness + beam.bending_stiffness_per_width * kappa**4
+    gravity = np.where(n % 2 == 1, -4.0 * beam.mass_per_area * g / (n * np.pi), 0.0)
+    patch = (4.0 / (n * np.pi * beam.width * vehicle.wheel_width)
+             * np.sin(n * np.pi * vehicle.wheel_width / (2.0 * length)))
+    y = np.array(scenario.wheel_positions)
+    load = gravity - static_tyre_force(scenario) * patch * np.sin(np.outer(y, kappa)).sum(axis=0)
+    return (load / modal_stiffness) * np.sin(np.outer(y, kappa))
+
+
+def exact_first_bump_peak_force(scenario):
+    """Tyre force just after the first bump starts, N, and the wheel index.
+
+    Until the first bump the system rests in its static state, so the
+    verifying value there is ``F0 + c_L r'(t_start+)`` exactly, with the
+    parabolic bump's initial slope rate ``r' = 4 h V / l``
+    (:class:`~galerkin.road_profile.ParabolicBumps` profiles only).
+    """
+    profile, vehicle = scenario.profile, scenario.vehicle
+    starts = profile.start_positions
+    wheel = int(np.argmin(starts))
+    height = (profile.left_height, profile.right_height)[wheel]
+    length = (profile.left_length, profile.right_length)[wheel]
+    rate = 4.0 * height * profile.speed / length
+    return static_tyre_force(scenario) + vehicle.tyre_damping * rate, wheel
+
+
+def hetenyi_midspan(beam, force):
+    """Midspan deflection (m, down positive) under a midspan point load ``force`` (N).
+
+    Simply supported beam on a Winkler foundation of stiffness
+    ``k = k_S b_B`` per unit length (Hetenyi 1946):
+    ``w = (P lam / 2k) (sinh lam L - sin lam L) / (cosh lam L + cos lam L)``,
+    ``lam = (k / 4 EI)^(1/4)``.
+    """
+    k = beam.foundation_stiffness * beam.width
+    lam = (k / (4.0 * beam.young_modulus * beam.second_moment)) ** 0.25
+    x = lam * beam.length
+    return force * lam / (2.0 * k) * (math.sinh(x) - math.sin(x)) / (math.cosh(x) + math.cos(x))
+
+
+def sine_series_midspan(beam, force, terms):
+    """:func:`hetenyi_midspan` from the exact sine series, summed to ``terms`` terms, m."""
+    n = np.arange(1, terms + 1)
+    kappa = n * np.pi / beam.length
+    k = beam.foundation_stiffness * beam.width
+    ei = beam.young_modulus * beam.second_moment
+    return float(np.sum(2.0 / beam.length * force * np.sin(n * np.pi / 2) ** 2
+                        / (ei * kappa**4 + k)))
+
+
+def fem_frequencies(road, count):
+    """Lowest ``count`` frequencies of a sparse road model, rad/s.
+
+    Shift-invert ``eigsh`` about 0 of the road's own ``K v = omega^2 M v``;
+    dense ``eigh`` loses accuracy on the lowest modes as the pencil's
+    spectral spread grows with the mesh (``tests/test_fem_eigen.py``).
+    """
+    # a fixed start vector: ARPACK's default is random, which is not reproducible
+    values = spla.eigsh(road.stiffness.tocsc(), k=count, M=road.mass.tocsc(), sigma=0.0,
+                        v0=np.ones(road.size),
+                        which="LM", return_eigenvectors=False)
+    return np.sqrt(np.sort(values))
+
+
+# --- the vehicle alone, from the paper's equations ----------------------------------------
+
+def vehicle_only_reference(scenario):
+    """Eqs. (7), (8), (22), (23) - rigid road, no separation - by DOP853.
+
+    Written out from the paper's equations, independently of the solver's
+    assembly; integrated piecewise between the road-slope jumps.
+
+    Returns
+    -------
+    times : ndarray, shape (K,)
+        The scenario's output instants, s.
+    coordinates : ndarray, shape (K, 4)
+        ``u_b`` (m), ``psi_b`` (rad), ``u_c`` (m), ``psi_c`` (rad).
+    """
+    v, g = scenario.vehicle, scenario.run.gravity
+    kt, ct, kl, cl = (v.suspension_stiffness, v.suspension_damping, v.tyre_stiffness,
+                      v.tyre_damping)
+    b, c = v.wheel_half_track, v.suspension_half_spacing
+    profile = scenario.profile
+
+    def rhs(t, x, start, poly):
+        ub, pb, uc, pc, dub, dpb, duc, dpc = x
+        tau = t - start  # the road is evaluated on its piece, never across a jump
+        r = poly[:, 0] + poly[:, 1] * tau + 0.5 * poly[:, 2] * tau**2
+        dr = poly[:, 1] + poly[:, 2] * tau
+        acc_ub = (-2 * ct * dub + 2 * ct * duc - 2 * kt * ub + 2 * kt * uc - v.body_mass * g) \
+            / v.body_mass
+        acc_pb = (-2 * ct * c * c * (dpb - dpc) - 2 * kt * c * c * (pb - pc)) / v.body_roll_inertia
+        acc_uc = (2 * ct * dub - 2 * (ct + cl) * duc + 2 * kt * ub - 2 * (kt + kl) * uc
+                  - v.axle_mass * g + kl * (r[0] + r[1]) + cl * (dr[0] + dr[1])) / v.axle_mass
+        acc_pc = (2 * ct * c * c * dpb - 2 * (ct * c * c + cl * b * b) * dpc
+                  + 2 * kt * c * c * pb - 2 * (kt * c * c + kl * b * b) * pc
+                  - kl * b * (r[0] - r[1]) - cl * b * (dr[0] - dr[1])) / v.axle_roll_inertia
+        return [dub, dpb, duc, dpc, acc_ub, acc_pb, acc_uc, acc_pc]
+
+    tyre = 0.5 * (v.body_mass + v.axle_mass) * g / kl
+    uc0 = -tyre
+    ub0 = uc0 - 0.5 * v.body_mass * g / kt
+    times = np.arange(scenario.run.sample_count) * scenario.run.time_step
+    stops = [0.0] + [t for t in profile.kink_times() if t < times[-1]] + [times[-1]]
+    state = np.array([ub0, 0.0, uc0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    out = np.zeros((times.size, 4))
+    for start, stop in zip(stops[:-1], stops[1:]):
+        solution = solve_ivp(rhs, (start, stop), state, method="DOP853", rtol=1e-11,
+                             atol=1e-13, dense_output=True,
+                             args=(start, profile.polynomial(start)))
+        inside = (times >= start) & (times <= stop)
+        out[inside] = solution.sol(times[inside])[:4].T
+        state = solution.y[:, -1]
+    return times, out
+
+
+# --- solve_ivp with events on the assembled system --------------------------------------------
+
+@dataclass(frozen=True)
+class IvpReference:
+    """What :func:`solve_ivp_reference` returns.
+
+    Attributes
+    ----------
+    switches : list of Switch
+        Contact switches in time order (time s, wheel 0 = left, contact after).
+    separation_intervals : list of two lists of (start, end)
+        Per wheel, s (:func:`galerkin.integrators.separation_intervals`).
+    contact_loss_time : dict
+        ``{"left": s, "right": s}``: total time of losing contact per wheel.
+    final_state : ndarray, shape (2 * size,)
+        ``[q, q']`` at the end of the run (the last output instant).
+    final_contact : tuple of int
+        Contact state ``(s_1, s_2)`` at the end.
+    end_time : float
+        The last output instant of the scenario, s.
+    """
+
+    switches: list
+    separation_intervals: list
+    contact_loss_time: dict
+    final_state: np.ndarray
+    final_contact: tuple
+    end_time: float
+
+
+class _RoadPiece:
+    """The road between two kinks: the quadratic that starts at ``start`` (s).
+
+    Evaluated as a Taylor polynomial about its own start, so that the
+    solver's trial points never see the next piece's slope.
+    """
+
+    def __init__(self, profile, start):
+        self.start = float(start)
+        self.taylor = np.asarray(profile.polynomial(self.start), dtype=float)
+
+    def height_and_rate(self, t):
+        """``(r_j, r_j')`` under both wheels at ``t`` in this piece, m and m/s."""
+        tau = t - self.start
+        taylor = self.taylor
+        height = taylor[:, 0] + taylor[:, 1] * tau + 0.5 * taylor[:, 2] * tau**2
+        rate = taylor[:, 1] + taylor[:, 2] * tau
+        return height, rate
+
+
+class _FirstOrderSystem:
+    """``x = [q, q']``, ``x' = [q', M^-1 (F(t, s) - C(s) q' - K(s) q)]`` for one system.
+
+    The mass solve is a division for a diagonal mass, a sparse LU for a
+    sparse one and a Cholesky factorisation otherwise.
+    """
+
+    def __init__(self, system):
+        self.system = system
+        self.size = system.size
+        mass = system.mass
+        if sp.issparse(mass):
+            self.solve_mass = spla.splu(sp.csc_matrix(mass)).solve
+        elif np.count_nonzero(mass - np.diag(np.diag(mass))) == 0:
+            inverse = 1.0 / np.diag(mass)
+            self.solve_mass = lambda right: (inverse * right.T).T  # rows of a matrix too
+        else:
+            factor = la.cho_factor(mass)
+            self.solve_mass = lambda right: la.cho_solve(factor, right)
+
+    def right_hand_side(self, contact, piece):
+        """``f(t, x)`` in contact state ``contact`` on road ``piece``."""
+        damping, stiffness = self.system.operators(contact)
+        forcing_map = self.system.forcing_map(contact)
+        gravity, n = self.system.gravity_force, self.size
+
+        def rhs(t, x):
+            height, rate = piece.height_and_rate(t)
+            load = gravity + forcing_map @ np.array([height[0], rate[0], height[1], rate[1]])
+            return np.concatenate([x[n:], self.solve_mass(load - damping @ x[n:]
+                                                          - stiffness @ x[:n])])
+        return rhs
+
+    def jacobian(self, contact):
+        """``df/dx`` in contact state ``contact`` (constant), as a dense matrix.
+
+        Dense even for a sparse road: ``M^-1 K`` of a consistent FE mass is
+        full, and a dense LU of that size is faster than a sparse one.
+        """
+        damping, stiffness = self.system.operators(contact)
+        if sp.issparse(stiffness):
+            damping, stiffness = damping.toarray(), stiffness.toarray()
+        n = self.size
+        lower = -self.solve_mass(np.hstack([stiffness, damping]))
+        return np.vstack([np.hstack([np.zeros((n, n)), np.eye(n)]), lower])
+
+    def verifying_values(self, t, x, piece):
+        """``Qbar_j`` (N, Eq. 6) of both wheels, whatever the contact state."""
+        system, n = self.system, self.size
+        height, rate = piece.height_and_rate(t)
+        return verifying_value(system.tyre_stiffness, system.tyre_damping,
+                               system.tyre_gradient @ x[:n] + height,
+                               system.tyre_gradient @ x[n:] + rate)
+
+    def switch_events(self, contact, piece):
+        """Terminal events: the signed verifying value of each wheel falls through zero."""
+        events = []
+        for wheel in range(2):
+            sign = 1.0 if contact[wheel] else -1.0
+
+            def event(t, x, wheel=wheel, sign=sign):
+                return sign * self.verifying_values(t, x, piece)[wheel]
+            event.terminal = True
+            event.direction = -1
+            events.append(event)
+        return events
+
+
+def _flip(contact, wheel):
+    return tuple(1 - s if i == wheel else s for i, s in enumerate(contact))
+
+
+def _settle_at(t, x, contact, piece, model, switches):
+    """Put every wheel in the state its verifying value requires at ``t`` (a kink or 0).
+
+    The contact law (Eq. 6): contact when ``Qbar >= 0``. ``Qbar`` jumps where
+    the road slope jumps; it does not depend on the contact state, so one
+    pass over the wheels is enough.
+    """
+    values = model.verifying_values(t, x, piece)
+    for wheel in range(2):
+        if (values[wheel] >= 0.0) != bool(contact[wheel]):
+            contact = _flip(contact, wheel)
+            switches.append(Switch(float(t), wheel, contact[wheel]))
+    return contact
+
+
+def _integrate_piece(model, options, start, stop, x, contact, switches):
+    """From ``start`` to ``stop`` (no kink inside), restarting at every event.
+
+    Returns the state at ``stop`` and the contact state there.
+    """
+    t, piece = start, _RoadPiece(model.system.scenario.profile, start)
+    while t < stop:
+        arguments = dict(options)
+        if options["method"] in IMPLICIT_METHODS:
+            arguments["jac"] = model.jacobian(contact)
+        events = model.switch_events(contact, piece) if model.system.separation else None
+        solution = solve_ivp(model.right_hand_side(contact, piece), (t, stop), x,
+                             events=events, **arguments)
+        if solution.status < 0:
+            raise RuntimeError(f"solve_ivp failed at t = {solution.t[-1]:.9g} s: "
+                               f"{solution.message}")
+        fired = [(float(solution.t_events[j][0]), j) for j in range(2)
+                 if events and solution.t_events[j].size]
+        if not fired:
+            return solution.y[:, -1], contact
+        t, wheel = min(fired)
+        x = solution.y_events[wheel][0]
+        contact = _flip(contact, wheel)
+        switches.append(Switch(t, wheel, contact[wheel]))
+        if len(switches) > MAX_REFERENCE_SWITCHES:
+            raise RuntimeError(f"more than {MAX_REFERENCE_SWITCHES} switches by t = {t:.9g} s "
+                               f"({WHEELS[wheel]} wheel): chattering")
+    return x, contact
+
+
+def solve_ivp_reference(scenario, road="galerkin", method="DOP853", rtol=1e-10, atol=1e-12,
+                        separation=True, tyre_reading="centre", **road_options):
+    """The coupled model integrated by ``solve_ivp`` with events and restarts.
+
+    How one would write the model with SciPy alone: the first-order form of
+    the assembled system, terminal events on the verifying values (signed by
+    the contact state, so that a zero crossing towards the other state fires),
+    a restart in the new contact state at every event, and a restart at every
+    road-slope kink (:meth:`~galerkin.road_profile.RoadProfile.kink_times`),
+    where the road is re-read from :meth:`~galerkin.road_profile.RoadProfile.
+    polynomial` and every wheel whose verifying value jumped across zero
+    switches at once. At ``t = 0`` the same check is made (a bump may start
+    there). Between kinks the road is the piece's own quadratic, so no step
+    straddles a kink. Independent of the solver's integrators (see the module
+    docstring); it produces no output history (the benchmark's ratios against
+    it are therefore lower bounds).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Any road profile with ``kink_times()`` and ``polynomial(t)``.
+    road : str or RoadModel
+        As for :func:`galerkin.simulate`; ``**road_options`` go to its builder
+        (e.g. ``modes=20, basis="full"``).
+    method : str
+        A :func:`scipy.integrate.solve_ivp` method; the implicit ones
+        (:data:`IMPLICIT_METHODS`) get the exact Jacobian.
+    rtol, atol : float
+        ``solve_ivp`` tolerances (``atol`` in the units of ``x``: m, rad, m/s).
+    separation : bool
+        ``False``: bilateral tyres, no events (Sec. 2.5a).
+    tyre_reading : {"centre", "patch-mean"}
+        As for :class:`~galerkin.system.CoupledSystem`.
+
+    Returns
+    -------
+    IvpReference
+        Switches, separation intervals, contact-loss times and the final state.
+
+    Raises
+    ------
+    ParameterError
+        Unknown road model or road option (from :func:`galerkin.road_models.build_road`).
+    RuntimeError
+        ``solve_ivp`` failed, or more than :data:`MAX_REFERENCE_SWITCHES` switches.
+    """
+    system = CoupledSystem(scenario, build_road(scenario, road, **road_options),
+                           separation=separation, tyre_reading=tyre_reading)
+    model = _FirstOrderSystem(system)
+    run = scenario.run
+    end = (run.sample_count - 1) * run.time_step  # the last output instant, as simulate's
+    options = {"method": method, "rtol": rtol, "atol": atol}
+    x = np.concatenate([static_state(system).coordinates, np.zeros(system.size)])
+    contact, switches = (1, 1), []
+    if separation:
+        contact = _settle_at(0.0, x, contact, _RoadPiece(scenario.profile, 0.0), model,
+                             switches)
+    kinks = [t for t in scenario.profile.kink_times() if 0.0 < t < end]
+    for start, stop in zip([0.0] + kinks, kinks + [end]):
+        if separation and start > 0.0:
+            contact = _settle_at(start, x, contact, _RoadPiece(scenario.profile, start),
+                                 model, switches)
+        x, contact = _integrate_piece(model, options, start, stop, x, contact, switches)
+    intervals = separation_intervals(switches, (1, 1), end)
+    loss = [sum(b - a for a, b in wheel) for wheel in intervals]
+    return IvpReference(switches=switches, separation_intervals=intervals,
+                        contact_loss_time=dict(zip(WHEELS, loss)), final_state=x,
+                        final_contact=contact, end_time=end)
+
+
+__all__ = ["EXACT_TERMS", "IvpReference", "beam_frequencies", "exact_first_bump_peak_force",
+           "exact_static_terms", "fem_frequencies", "hetenyi_midspan", "sine_series_midspan",
+           "solve_ivp_reference", "static_tyre_force", "vehicle_only_reference"]
