@@ -2,15 +2,12 @@
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 from galerkin import simulate
 from galerkin.errors import ChatteringError
 from galerkin.integrators.common import CHATTER_COUNT, ContactTracker
-from galerkin.road_models.sine import galerkin_road
 from galerkin.scenario import paper_scenario
-from galerkin.static import static_state
-from galerkin.system import CoupledSystem
+from verification.references import solve_ivp_reference
 
 # Every switch of the paper's example happens before 1.2 s (the last one, the
 # left wheel landing, is at the end of the left bump, 1.13 s).
@@ -69,82 +66,44 @@ def test_paper_procedure_converges_at_first_order():
     assert ((1.7 < ratios) & (ratios < 2.3)).all(), ratios
 
 
-def _reference_switches(scenario, modes=5, basis="odd"):
-    """Independent reference: DOP853 on the first-order form with terminal
-    events on the verifying values and restarts, piecewise between kinks."""
-    system = CoupledSystem(scenario, galerkin_road(scenario, modes, basis))
-    q0 = static_state(system).coordinates
-    n = system.size
-    minv = 1.0 / np.diag(system.mass)
-    profile = scenario.profile
-    grad = system.tyre_gradient
-    k_tyre, c_tyre = system.tyre_stiffness, system.tyre_damping
-
-    def verifying(t, x):
-        poly = profile.polynomial(t)
-        return k_tyre * (grad @ x[:n] + poly[:, 0]) + c_tyre * (grad @ x[n:] + poly[:, 1])
-
-    def rhs(state, piece_start):
-        damping, stiffness = system.operators(state)
-
-        def f(t, x):
-            poly = profile.polynomial(piece_start)
-            tau = t - piece_start
-            height = poly[:, 0] + poly[:, 1] * tau + 0.5 * poly[:, 2] * tau**2
-            rate = poly[:, 1] + poly[:, 2] * tau
-            load = system.forcing(state, height, rate)
-            return np.concatenate([x[n:], minv * (load - damping @ x[n:] - stiffness @ x[:n])])
-        return f
-
-    t, x, state = 0.0, np.concatenate([q0, np.zeros(n)]), (1, 1)
-    stops = [k for k in profile.kink_times() if k < scenario.run.duration] \
-        + [scenario.run.duration]
-    switches = []
-    for stop in stops:
-        piece_start = t
-        while t < stop - 1e-15:
-            events = []
-            for j in range(2):
-                def event(tt, xx, j=j, piece_start=piece_start):
-                    poly = profile.polynomial(piece_start)
-                    tau = tt - piece_start
-                    height = poly[j, 0] + poly[j, 1] * tau + 0.5 * poly[j, 2] * tau**2
-                    rate = poly[j, 1] + poly[j, 2] * tau
-                    value = k_tyre * (grad[j] @ xx[:n] + height) \
-                        + c_tyre * (grad[j] @ xx[n:] + rate)
-                    return value if state[j] else -value
-                event.terminal = True
-                event.direction = -1
-                events.append(event)
-            sol = solve_ivp(rhs(state, piece_start), (t, stop), x, method="DOP853",
-                            rtol=1e-12, atol=1e-14, events=events)
-            t, x = sol.t[-1], sol.y[:, -1]
-            fired = [j for j in range(2) if sol.t_events[j].size]
-            if not fired:
-                break
-            j = fired[0]
-            state = tuple(1 - s if i == j else s for i, s in enumerate(state))
-            switches.append((t, j, state[j]))
-        t = stop
-        # at a kink the verifying value jumps: switch if it jumped across zero
-        q_bar = verifying(t, x)
-        for j in range(2):
-            if (q_bar[j] >= 0) != bool(state[j]):
-                state = tuple(1 - s if i == j else s for i, s in enumerate(state))
-                switches.append((t, j, state[j]))
-    return switches
+@pytest.mark.parametrize("road_options", [{}, {"modes": 20, "basis": "full"}],
+                         ids=["odd-N5", "full-N20"])
+def test_switch_instants_match_an_independent_dop853_reference(road_options):
+    """solve_ivp (DOP853, rtol 1e-12) with event location and a restart at
+    every kink (verification.references) gives the switch instants to about
+    1e-11 s; the event integrator agrees to 1e-9 s, the accuracy the issue
+    asks for (measured: 4e-15 s for N = 5, 2e-13 s for the full basis at
+    N = 20). The last switch, the left wheel landing at the end of its bump,
+    is where the verifying value jumps across zero at a kink."""
+    reference = solve_ivp_reference(SHORT, rtol=1e-12, atol=1e-14, **road_options)
+    located = simulate(SHORT, **road_options)
+    assert [(s.wheel, s.contact) for s in located.switches] == \
+        [(s.wheel, s.contact) for s in reference.switches]
+    for event, independent in zip(located.switches, reference.switches):
+        assert abs(event.time - independent.time) < 1e-9
+    for wheel in ("left", "right"):
+        assert abs(located.contact_loss_time[wheel]
+                   - reference.contact_loss_time[wheel]) < 2e-9
 
 
-def test_switch_instants_match_an_independent_dop853_reference(event_run):
-    """solve_ivp (DOP853, rtol 1e-12) with event location gives the switch
-    instants to about 1e-11 s; the event integrator agrees to 1e-9 s, the
-    accuracy the issue asks for (measured: 6e-15 s for N = 5, 2e-13 s for the
-    full basis at N = 20)."""
-    reference = _reference_switches(SHORT)
-    located = _flat_switches(event_run)
-    assert [(w, c) for _, w, c in located] == [(w, c) for _, w, c in reference]
-    for (t_event, _, _), (t_ref, _, _) in zip(located, reference):
-        assert abs(t_event - t_ref) < 1e-9
+def test_the_reference_without_separation_follows_exact_propagation():
+    """Bilateral tyres: no events, only the restarts at the kinks. The whole
+    recorded history and the final state agree with exact propagation
+    (measured 9e-15 m and 8e-15 m at rtol 1e-12; band 1e-10 m, what DOP853's
+    rtol allows on a 3e-2 m response with margin); recording the outputs does
+    not change the steps, so the final state is the same bit for bit with and
+    without them."""
+    reference = solve_ivp_reference(SHORT, separation=False, rtol=1e-12, atol=1e-14,
+                                    record_outputs=True)
+    exact = simulate(SHORT, separation=False)
+    size = exact.coordinates.shape[1]
+    assert reference.switches == [] and reference.final_contact == (1, 1)
+    assert reference.outputs.shape == (exact.times.size, 2 * size)
+    assert np.abs(reference.outputs[:, :size] - exact.coordinates).max() < 1e-10
+    assert np.abs(reference.final_state[:size] - exact.coordinates[-1]).max() < 1e-10
+    unrecorded = solve_ivp_reference(SHORT, separation=False, rtol=1e-12, atol=1e-14)
+    assert unrecorded.outputs is None
+    assert np.array_equal(unrecorded.final_state, reference.final_state)
 
 
 def test_switch_instants_do_not_depend_on_the_internal_step():
@@ -247,3 +206,9 @@ def test_a_bump_at_t0_switches_at_once_in_both_event_integrators():
         assert (first.time, first.wheel, first.contact) == (0.0, 1, 0)
         assert tuple(result.contact_states[0]) == (1, 0)
         assert result.verifying_values[0, 1] == pytest.approx(-29272.50555556, rel=1e-9)
+    # the independent reference switches at t = 0 too, and lands when exact
+    # propagation does (measured difference 5e-16 s; band 1e-9 s, as above)
+    reference = solve_ivp_reference(scenario)
+    exact = simulate(scenario)
+    assert reference.switches[0] == exact.switches[0]
+    assert abs(reference.switches[1].time - exact.switches[1].time) < 1e-9

@@ -257,6 +257,8 @@ class IvpReference:
         Contact state ``(s_1, s_2)`` at the end.
     end_time : float
         The last output instant of the scenario, s.
+    outputs : ndarray, shape (K, 2 * size), or None
+        ``[q, q']`` at the scenario's output instants (``record_outputs=True``).
     """
 
     switches: list
@@ -265,6 +267,7 @@ class IvpReference:
     final_state: np.ndarray
     final_contact: tuple
     end_time: float
+    outputs: np.ndarray = None
 
 
 class _RoadPiece:
@@ -359,53 +362,88 @@ def _flip(contact, wheel):
     return tuple(1 - s if i == wheel else s for i, s in enumerate(contact))
 
 
-def _settle_at(t, x, contact, piece, model, switches):
-    """Put every wheel in the state its verifying value requires at ``t`` (a kink or 0).
+class _ReferenceRun:
+    """The bookkeeping of one :func:`solve_ivp_reference` run.
 
-    The contact law (Eq. 6): contact when ``Qbar >= 0``. ``Qbar`` jumps where
-    the road slope jumps; it does not depend on the contact state, so one
-    pass over the wheels is enough.
+    Holds the first-order model, the ``solve_ivp`` options, the switch record
+    and, when outputs are recorded, the output grid and the states on it.
     """
-    values = model.verifying_values(t, x, piece)
-    for wheel in range(2):
-        if (values[wheel] >= 0.0) != bool(contact[wheel]):
+
+    def __init__(self, model, options, output_times=None):
+        self.model = model
+        self.options = options
+        self.switches = []
+        self.times = output_times
+        self.outputs = None if output_times is None else np.full(
+            (output_times.size, 2 * model.size), np.nan)
+
+    def settle_at(self, t, x, contact):
+        """Put every wheel in the state its verifying value requires at ``t`` (a kink or 0).
+
+        The contact law (Eq. 6): contact when ``Qbar >= 0``. ``Qbar`` jumps
+        where the road slope jumps; it does not depend on the contact state,
+        so one pass over the wheels is enough.
+        """
+        piece = _RoadPiece(self.model.system.scenario.profile, t)
+        values = self.model.verifying_values(t, x, piece)
+        for wheel in range(2):
+            if (values[wheel] >= 0.0) != bool(contact[wheel]):
+                contact = _flip(contact, wheel)
+                self.switches.append(Switch(float(t), wheel, contact[wheel]))
+        return contact
+
+    def integrate_piece(self, start, stop, x, contact):
+        """From ``start`` to ``stop`` (no kink inside), restarting at every event.
+
+        Returns the state at ``stop`` and the contact state there.
+        """
+        model, t = self.model, start
+        piece = _RoadPiece(model.system.scenario.profile, start)
+        while t < stop:
+            arguments = dict(self.options, **self._output_request(t, stop))
+            if self.options["method"] in IMPLICIT_METHODS:
+                arguments["jac"] = model.jacobian(contact)
+            events = model.switch_events(contact, piece) if model.system.separation else None
+            solution = solve_ivp(model.right_hand_side(contact, piece), (t, stop), x,
+                                 events=events, **arguments)
+            if solution.status < 0:
+                raise RuntimeError(f"solve_ivp failed at t = {solution.t[-1]:.9g} s: "
+                                   f"{solution.message}")
+            self._store(solution.t, solution.y)
+            fired = [(float(solution.t_events[j][0]), j) for j in range(2)
+                     if events and solution.t_events[j].size]
+            if not fired:
+                return solution.y[:, -1], contact
+            t, wheel = min(fired)
+            x = solution.y_events[wheel][0]
             contact = _flip(contact, wheel)
-            switches.append(Switch(float(t), wheel, contact[wheel]))
-    return contact
+            self.switches.append(Switch(t, wheel, contact[wheel]))
+            if len(self.switches) > MAX_REFERENCE_SWITCHES:
+                raise RuntimeError(f"more than {MAX_REFERENCE_SWITCHES} switches by t = "
+                                   f"{t:.9g} s ({WHEELS[wheel]} wheel): chattering")
+        return x, contact
 
+    def _output_request(self, t, stop):
+        """``t_eval`` for ``[t, stop]``: the output instants there and ``stop`` itself."""
+        if self.times is None:
+            return {}
+        inside = self.times[(self.times >= t) & (self.times <= stop)]
+        if inside.size == 0 or inside[-1] != stop:
+            inside = np.append(inside, stop)  # so that the last column is the state at stop
+        return {"t_eval": inside}
 
-def _integrate_piece(model, options, start, stop, x, contact, switches):
-    """From ``start`` to ``stop`` (no kink inside), restarting at every event.
-
-    Returns the state at ``stop`` and the contact state there.
-    """
-    t, piece = start, _RoadPiece(model.system.scenario.profile, start)
-    while t < stop:
-        arguments = dict(options)
-        if options["method"] in IMPLICIT_METHODS:
-            arguments["jac"] = model.jacobian(contact)
-        events = model.switch_events(contact, piece) if model.system.separation else None
-        solution = solve_ivp(model.right_hand_side(contact, piece), (t, stop), x,
-                             events=events, **arguments)
-        if solution.status < 0:
-            raise RuntimeError(f"solve_ivp failed at t = {solution.t[-1]:.9g} s: "
-                               f"{solution.message}")
-        fired = [(float(solution.t_events[j][0]), j) for j in range(2)
-                 if events and solution.t_events[j].size]
-        if not fired:
-            return solution.y[:, -1], contact
-        t, wheel = min(fired)
-        x = solution.y_events[wheel][0]
-        contact = _flip(contact, wheel)
-        switches.append(Switch(t, wheel, contact[wheel]))
-        if len(switches) > MAX_REFERENCE_SWITCHES:
-            raise RuntimeError(f"more than {MAX_REFERENCE_SWITCHES} switches by t = {t:.9g} s "
-                               f"({WHEELS[wheel]} wheel): chattering")
-    return x, contact
+    def _store(self, times, states):
+        """Keep the columns of ``states`` that lie on the output grid."""
+        if self.times is None or times.size == 0:
+            return
+        index = np.minimum(np.searchsorted(self.times, times), self.times.size - 1)
+        on_grid = self.times[index] == times
+        self.outputs[index[on_grid]] = states[:, on_grid].T
 
 
 def solve_ivp_reference(scenario, road="galerkin", method="DOP853", rtol=1e-10, atol=1e-12,
-                        separation=True, tyre_reading="centre", **road_options):
+                        separation=True, tyre_reading="centre", *, record_outputs=False,
+                        **road_options):
     """The coupled model integrated by ``solve_ivp`` with events and restarts.
 
     How one would write the model with SciPy alone: the first-order form of
@@ -418,8 +456,7 @@ def solve_ivp_reference(scenario, road="galerkin", method="DOP853", rtol=1e-10, 
     switches at once. At ``t = 0`` the same check is made (a bump may start
     there). Between kinks the road is the piece's own quadratic, so no step
     straddles a kink. Independent of the solver's integrators (see the module
-    docstring); it produces no output history (the benchmark's ratios against
-    it are therefore lower bounds).
+    docstring).
 
     Parameters
     ----------
@@ -437,11 +474,17 @@ def solve_ivp_reference(scenario, road="galerkin", method="DOP853", rtol=1e-10, 
         ``False``: bilateral tyres, no events (Sec. 2.5a).
     tyre_reading : {"centre", "patch-mean"}
         As for :class:`~galerkin.system.CoupledSystem`.
+    record_outputs : bool
+        Also evaluate the state at every output instant of the scenario
+        (``t_eval``), as the integrators do: the like-for-like work of the
+        speed benchmark. It does not change the steps taken, so neither the
+        switches nor the final state.
 
     Returns
     -------
     IvpReference
-        Switches, separation intervals, contact-loss times and the final state.
+        Switches, separation intervals, contact-loss times, the final state
+        and (``record_outputs``) the states on the output grid.
 
     Raises
     ------
@@ -452,26 +495,23 @@ def solve_ivp_reference(scenario, road="galerkin", method="DOP853", rtol=1e-10, 
     """
     system = CoupledSystem(scenario, build_road(scenario, road, **road_options),
                            separation=separation, tyre_reading=tyre_reading)
-    model = _FirstOrderSystem(system)
-    run = scenario.run
-    end = (run.sample_count - 1) * run.time_step  # the last output instant, as simulate's
-    options = {"method": method, "rtol": rtol, "atol": atol}
+    grid = np.arange(scenario.run.sample_count) * scenario.run.time_step  # as simulate's
+    end = float(grid[-1])
+    run = _ReferenceRun(_FirstOrderSystem(system), {"method": method, "rtol": rtol,
+                                                    "atol": atol},
+                        grid if record_outputs else None)
     x = np.concatenate([static_state(system).coordinates, np.zeros(system.size)])
-    contact, switches = (1, 1), []
-    if separation:
-        contact = _settle_at(0.0, x, contact, _RoadPiece(scenario.profile, 0.0), model,
-                             switches)
+    contact = (1, 1)
     kinks = [t for t in scenario.profile.kink_times() if 0.0 < t < end]
     for start, stop in zip([0.0] + kinks, kinks + [end]):
-        if separation and start > 0.0:
-            contact = _settle_at(start, x, contact, _RoadPiece(scenario.profile, start),
-                                 model, switches)
-        x, contact = _integrate_piece(model, options, start, stop, x, contact, switches)
-    intervals = separation_intervals(switches, (1, 1), end)
+        if separation:  # at t = 0 a bump may start with a jump of Qbar, as at every kink
+            contact = run.settle_at(start, x, contact)
+        x, contact = run.integrate_piece(start, stop, x, contact)
+    intervals = separation_intervals(run.switches, (1, 1), end)
     loss = [sum(b - a for a, b in wheel) for wheel in intervals]
-    return IvpReference(switches=switches, separation_intervals=intervals,
+    return IvpReference(switches=run.switches, separation_intervals=intervals,
                         contact_loss_time=dict(zip(WHEELS, loss)), final_state=x,
-                        final_contact=contact, end_time=end)
+                        final_contact=contact, end_time=end, outputs=run.outputs)
 
 
 __all__ = ["EXACT_TERMS", "IvpReference", "beam_frequencies", "exact_first_bump_peak_force",

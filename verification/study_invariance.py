@@ -16,46 +16,69 @@ import numpy as np
 from galerkin import simulate
 from galerkin.scenario import PRESSURE_DISTRIBUTIONS, paper_scenario
 
-from .study import Check, StudyResult, Table
+from .study import Check, Section, Table, merge_sections
+
+REFERENCE_LAW = "constant"
+"""The pressure law the others are compared with."""
 
 
-def invariance_study(quick=False):
-    """Run the paper's example with the four pressure laws and compare."""
-    started = time.perf_counter()
-    scenario = paper_scenario().replace(duration=1.5 if quick else 5.0)
+def law_comparison(law, run, reference):
+    """One law's run against the reference law's run.
+
+    Returns
+    -------
+    motion : float
+        Largest difference of any coordinate, m or rad.
+    pressure : float
+        Largest relative deviation of ``P I_0 / d_c`` (law-independent by Eq. 6), 1.
+    row : list
+        The table row.
+    """
+    motion = float(np.abs(run.coordinates - reference.coordinates).max())
+    contact = (run.tyre_forces > 0) & np.isfinite(run.contact_pressures) \
+        & (run.contact_lengths > 0)
+    # P I_0 / d_c = F / (b_L d_c) must not depend on the law
+    scaled = run.contact_pressures[contact] * PRESSURE_DISTRIBUTIONS[law]
+    base = reference.contact_pressures[contact] * PRESSURE_DISTRIBUTIONS[REFERENCE_LAW]
+    pressure = float(np.abs(scaled / base - 1).max())
+    row = [law, PRESSURE_DISTRIBUTIONS[law], motion, run.contact_loss_time["left"],
+           run.contact_loss_time["right"],
+           float(np.nanmax(np.where(contact, run.contact_pressures, np.nan)))]
+    return motion, pressure, row
+
+
+def pressure_law_section(scenario):
+    """Run the four laws and compare motion and pressure (table, two checks, paragraph)."""
     runs = {law: simulate(scenario.replace(pressure_distribution=law))
             for law in PRESSURE_DISTRIBUTIONS}
-    reference = runs["constant"]
-    rows, motion, pressure = [], [], []
-    for law, run in runs.items():
-        difference = float(np.abs(run.coordinates - reference.coordinates).max())
-        motion.append(difference)
-        contact = (run.tyre_forces > 0) & np.isfinite(run.contact_pressures) \
-            & (run.contact_lengths > 0)
-        # P I_0 / d_c = F / (b_L d_c) must not depend on the law
-        scaled = run.contact_pressures[contact] * PRESSURE_DISTRIBUTIONS[law]
-        base = reference.contact_pressures[contact] * PRESSURE_DISTRIBUTIONS["constant"]
-        pressure.append(float(np.abs(scaled / base - 1).max()))
-        rows.append([law, PRESSURE_DISTRIBUTIONS[law], difference,
-                     run.contact_loss_time["left"], run.contact_loss_time["right"],
-                     float(np.nanmax(np.where(contact, run.contact_pressures, np.nan)))])
-    checks = [
-        Check("largest difference of any coordinate between pressure laws", max(motion),
+    comparisons = [law_comparison(law, run, runs[REFERENCE_LAW]) for law, run in runs.items()]
+    motion = max(c[0] for c in comparisons)
+    pressure = max(c[1] for c in comparisons)
+    checks = (
+        Check("largest difference of any coordinate between pressure laws", motion,
               0.0, 0.0, "m or rad", "the law cancels analytically: bit-identical motion"),
-        Check("pressure times I_0/d_c, largest relative spread", max(pressure), 0.0, 1e-14,
+        Check("pressure times I_0/d_c, largest relative spread", pressure, 0.0, 1e-14,
               note="P = F / (b_L I_0): only the ratio I_0/d_c differs between laws"),
-    ]
+    )
     table = Table("invariance_pressure_laws", "The four pressure laws of Fig. 4 "
                   f"(event integrator, odd basis N = 5, {scenario.run.duration:g} s)",
                   ["law", "I0_over_dc", "max_coordinate_difference", "loss_left_s",
-                   "loss_right_s", "peak_pressure_Pa"], rows)
+                   "loss_right_s", "peak_pressure_Pa"], [c[2] for c in comparisons])
     text = ("The paper's load coefficient `mu = s beta / (I_0 b_L)` contains `I_0` in "
             "`beta` as well: it cancels, so the contact length `d_c` and the pressure law "
             "have no effect on the motion (MODEL_NOTES 2.2). The solver cancels it "
             "analytically (no 0/0 when the contact length is zero), and the four laws give "
             "bit-identical motion; only the reported pressure amplitude differs, by the "
             "ratio `I_0/d_c` of each law.")
-    return StudyResult("invariance", "Invariance to the pressure distribution", text,
-                       [table], [], checks, {"max_motion_difference": max(motion),
-                                             "pressure_spread": max(pressure)},
-                       time.perf_counter() - started)
+    return Section(text=text, checks=checks, tables=(table,),
+                   data={"max_motion_difference": motion, "pressure_spread": pressure})
+
+
+def invariance_study(quick=False):
+    """Run the paper's example with the four pressure laws and compare."""
+    started = time.perf_counter()
+    scenario = paper_scenario().replace(duration=1.5 if quick else 5.0)
+    result = merge_sections("invariance", "Invariance to the pressure distribution",
+                            [pressure_law_section(scenario)])
+    result.seconds = time.perf_counter() - started
+    return result

@@ -7,11 +7,15 @@ losing contact per wheel for that model, with its numerical uncertainty
 (complete sine basis, converged in N, and the FE road), and a table of the
 interpretations made where the paper is ambiguous (MODEL_NOTES 2) with the
 effect of the alternative on the results.
+
+:func:`run_example` makes the runs every section shares; each section
+function returns a :class:`~verification.study.Section`.
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -22,120 +26,103 @@ from galerkin.road_profile import WHEELS
 from galerkin.scenario import paper_scenario
 from galerkin.system import CoupledSystem
 
-from .study import Check, Figure, StudyResult, Table
+from .study import Check, Figure, Section, Table, merge_sections
+
+FEM_ELEMENTS = 128
+"""Elements of the FE road run (stable with the paper's centre reading: ``halfcar stability``)."""
 
 
-def _loss(run):
-    return [run.contact_loss_time[w] for w in WHEELS]
+def contact_loss(run):
+    """Total contact-loss time per wheel of a run, s, in :data:`WHEELS` order."""
+    return np.array([run.contact_loss_time[w] for w in WHEELS])
 
 
-def paper_example_study(quick=False):
-    """Reproduce Sec. 4; see the module docstring."""
-    started = time.perf_counter()
+@dataclass(frozen=True)
+class ExampleRuns:
+    """The runs of the example shared by the sections.
+
+    Attributes
+    ----------
+    scenario : Scenario
+    separated, bonded : SimulationResult
+        The paper's model (odd basis, N = 5, event integrator) with and
+        without separation.
+    paper_way : SimulationResult
+        The paper's fixed-step procedure.
+    refined : SimulationResult
+        ``separated`` with the internal step divided by 4.
+    odd_runs, full_runs : dict
+        ``N`` -> run of the odd and the complete sine basis.
+    fem_run : SimulationResult
+        The FE road with :data:`FEM_ELEMENTS` elements.
+    """
+
+    scenario: object
+    separated: object
+    bonded: object
+    paper_way: object
+    refined: object
+    odd_runs: dict
+    full_runs: dict
+    fem_run: object
+
+
+def run_example(quick):
+    """The example's runs (to 1.5 s when ``quick``): :class:`ExampleRuns`."""
     # every separation of the example ends by 1.13 s; the quick run stops at 1.5 s
     scenario = paper_scenario().replace(duration=1.5) if quick else paper_scenario()
-    separated = simulate(scenario)
-    bonded = simulate(scenario, separation=False)
-    paper_way = simulate(scenario, integrator="paper")
-    refined = simulate(scenario, substeps=4)
     odd_levels = (5, 10, 20) if quick else (5, 10, 20, 40)
-    odd_runs = {n: simulate(scenario, modes=n) for n in odd_levels}
     full_levels = (5, 20) if quick else (5, 20, 40)
-    full_runs = {n: simulate(scenario, modes=n, basis="full") for n in full_levels}
-    fem_elements = 128  # stable with the paper's centre reading (halfcar stability)
-    fem_run = simulate(scenario, road="fem", elements=fem_elements)
+    return ExampleRuns(
+        scenario=scenario, separated=simulate(scenario),
+        bonded=simulate(scenario, separation=False),
+        paper_way=simulate(scenario, integrator="paper"),
+        refined=simulate(scenario, substeps=4),
+        odd_runs={n: simulate(scenario, modes=n) for n in odd_levels},
+        full_runs={n: simulate(scenario, modes=n, basis="full") for n in full_levels},
+        fem_run=simulate(scenario, road="fem", elements=FEM_ELEMENTS))
 
-    base = np.array(_loss(separated))
-    time_uncertainty = np.abs(np.array(_loss(refined)) - base)
-    truncation = np.max([np.abs(np.array(_loss(run)) - base) for run in odd_runs.values()],
+
+def contact_loss_section(runs):
+    """Contact-loss time per wheel with its uncertainties, and the corrected models."""
+    base = contact_loss(runs.separated)
+    time_uncertainty = np.abs(contact_loss(runs.refined) - base)
+    truncation = np.max([np.abs(contact_loss(run) - base) for run in runs.odd_runs.values()],
                         axis=0)
-    procedure = np.abs(np.array(_loss(paper_way)) - base)
-    rows = []
-    for j, wheel in enumerate(WHEELS):
-        rows.append([wheel, base[j], time_uncertainty[j], truncation[j], paper_way.contact_loss_time[wheel],
-                     procedure[j]] + [full_runs[n].contact_loss_time[wheel] for n in full_levels]
-                    + [fem_run.contact_loss_time[wheel]])
-    loss_table = Table(
+    procedure = np.abs(contact_loss(runs.paper_way) - base)
+    odd_levels, full_levels = list(runs.odd_runs), list(runs.full_runs)
+    rows = [[wheel, base[j], time_uncertainty[j], truncation[j],
+             runs.paper_way.contact_loss_time[wheel], procedure[j]]
+            + [runs.full_runs[n].contact_loss_time[wheel] for n in full_levels]
+            + [runs.fem_run.contact_loss_time[wheel]] for j, wheel in enumerate(WHEELS)]
+    table = Table(
         "paper_example_contact_loss",
         "Total time of losing contact per wheel, s",
         ["wheel", "paper_model_odd_N5_event", "time_integration_uncertainty",
          f"modal_truncation_spread_N5_to_{odd_levels[-1]}", "paper_procedure_dt_1e-4",
          "paper_procedure_error"] + [f"full_basis_N{n}" for n in full_levels]
-        + [f"fem_{fem_elements}_elements"], rows,
+        + [f"fem_{FEM_ELEMENTS}_elements"], rows,
         note="Uncertainties: time integration = change when the internal step is divided by "
              "4 (exact propagation: round-off only); modal truncation = largest change of "
              "the odd-basis result from N = 5 to the finer levels. The paper's own values "
              "are withheld from our copy of the paper for a blind comparison.")
-
-    # interpretations and the effect of each alternative
-    interpretations = []
-
-    def effect(run):
-        return "; ".join(f"{w} {run.contact_loss_time[w] - separated.contact_loss_time[w]:+.3e} s"
-                         for w in WHEELS)
-
-    interpretations.append([
-        "Sine basis (MODEL_NOTES 2.1)", "odd sin((2l-1) pi y/L), as published (default)",
-        f"complete basis sin(n pi y/L), N = {full_levels[-1]}", effect(full_runs[full_levels[-1]])])
-    interpretations.append([
-        "Contact length and pressure law (2.2)", "cancelled analytically",
-        "any of the four laws of Fig. 4", "none: bit-identical motion (invariance study)"])
-    singular = CoupledSystem(scenario, galerkin_road(scenario, 5)).operators((0, 0))[1]
-    smallest = float(np.linalg.svd(singular, compute_uv=False).min())
-    interpretations.append([
-        "Contact state at t = 0, Eq. (50) (2.3)", "both wheels in contact (Eq. 52, Sec. 3.4 step 6)",
-        "s1 = s2 = 0 as Eq. (50) writes",
-        f"no static state: K(0, 0) is singular (smallest singular value {smallest:.1e}: the "
-        "vehicle is a free body)"])
-    left_first = simulate(scenario.replace(offset=-scenario.profile.offset))
-    interpretations.append([
-        "Bump order (2.4)", "d = +1 m: right bump first, left 1 m later",
-        "left bump first (d = -1 m)", effect(left_first)])
-    standard_g = simulate(scenario.replace(gravity=9.80665))
-    interpretations.append([
-        "g, not stated", "9.81 m/s^2", "9.80665 m/s^2", effect(standard_g)])
-    interpretations.append([
-        "Newmark parameters of Sec. 3.4, not stated",
-        "event integrator (exact); paper procedure with beta = 1/4, gamma = 1/2",
-        "the paper's procedure at dt = 1e-4 s", effect(paper_way)])
-    interpretations.append([
-        "Contact at Qbar = 0 exactly", "contact (Eq. 6: Qbar >= 0)", "separation",
-        "none: a set of measure zero in time"])
-    interpretations.append([
-        "Contact length of a round wheel (2.2)", "chord 2 sqrt(2 r_w dz - dz^2)",
-        "any other length law", "none on the motion; pressures only"])
-    interpretation_table = Table(
-        "paper_example_interpretations", "Interpretations where the paper is ambiguous, "
-        "and the effect of the alternative on the total contact-loss time",
-        ["question", "choice here", "alternative", "effect on contact-loss time"],
-        interpretations)
-
-    switches = Table(
-        "paper_example_separations", "Separation intervals (paper model: odd basis, N = 5, "
-        "event integrator), s",
-        ["wheel", "start", "end", "length"],
-        [[w, a, b, b - a] for j, w in enumerate(WHEELS) for a, b in separated.separation_intervals[j]])
-
-    checks = [
-        Check("time-integration uncertainty of the contact-loss times", float(time_uncertainty.max()),
-              0.0, 1e-9, "s", "exact propagation: the located switch instants move by round-off "
+    checks = (
+        Check("time-integration uncertainty of the contact-loss times",
+              float(time_uncertainty.max()), 0.0, 1e-9, "s",
+              "exact propagation: the located switch instants move by round-off "
               "only when the internal step changes"),
-        Check("the paper's procedure at dt = 1e-4 s: contact-loss time error", float(procedure.max()),
-              0.0, 2e-4, "s", "the lagged contact state errs by up to one step at each end "
+        Check("the paper's procedure at dt = 1e-4 s: contact-loss time error",
+              float(procedure.max()), 0.0, 2e-4, "s",
+              "the lagged contact state errs by up to one step at each end "
               "of an interval: at most 2 dt per interval"),
-        Check("odd basis: road deflection equal under both wheels (max difference)",
-              float(np.abs(separated.road_deflection[:, 0] - separated.road_deflection[:, 1]).max()),
-              0.0, 1e-15, "m", "MODEL_NOTES 2.1: every odd mode is symmetric about L/2"),
-        Check("separation reduces the peak body acceleration (paper, Sec. 4 b)",
-              float(np.abs(separated.body_acceleration).max()
-                    / np.abs(bonded.body_acceleration).max()), 0.0, 1.0,
-              note="the paper's observation: amplitudes are larger without separation"),
-    ]
-    figures = [Figure(name, f"Like the paper's {name[:4].replace('fig', 'Fig. ')}: "
-                      f"{PAPER_FIGURES[name][0]}, with and without separation "
-                      "(odd basis, N = 5, event integrator).",
-                      lambda figure, name=name: draw_paper_figure(figure, name, [separated, bonded]),
-                      figure_size(name, 2)) for name in PAPER_FIGURES]
+    )
+    data = {"contact_loss_time_s": dict(zip(WHEELS, base.tolist())),
+            "time_integration_uncertainty_s": time_uncertainty.tolist(),
+            "modal_truncation_spread_s": truncation.tolist(),
+            "paper_procedure_contact_loss_time_s": runs.paper_way.contact_loss_time,
+            "full_basis_contact_loss_time_s": {str(n): r.contact_loss_time
+                                               for n, r in runs.full_runs.items()},
+            "fem_contact_loss_time_s": {str(FEM_ELEMENTS): runs.fem_run.contact_loss_time}}
     text = (
         "The paper's example: the vehicle crosses a 0.12 m bump on the right track at "
         "t0 = 0.5 s and a 0.10 m bump on the left track 1 m later, at 10 km/h. Both wheels "
@@ -146,17 +133,98 @@ def paper_example_study(quick=False):
         "the paper observes. The tables give the total time of losing contact per wheel "
         "with its numerical uncertainty, the paper's own procedure, and the corrected "
         "model, and then every interpretation with the effect of its alternative.")
-    data = {"contact_loss_time_s": dict(zip(WHEELS, base.tolist())),
-            "time_integration_uncertainty_s": time_uncertainty.tolist(),
-            "modal_truncation_spread_s": truncation.tolist(),
-            "paper_procedure_contact_loss_time_s": paper_way.contact_loss_time,
-            "full_basis_contact_loss_time_s": {str(n): r.contact_loss_time
-                                               for n, r in full_runs.items()},
-            "fem_contact_loss_time_s": {str(fem_elements): fem_run.contact_loss_time},
-            "separation_intervals_s": separated.summary()["separation_intervals_s"],
-            "peak_body_vertical_acceleration_m_s2": {
-                "with_separation": float(np.abs(separated.body_acceleration).max()),
-                "without_separation": float(np.abs(bonded.body_acceleration).max())}}
-    return StudyResult("paper_example", "The paper's example reproduced", text,
-                       [loss_table, switches, interpretation_table], figures, checks, data,
-                       time.perf_counter() - started)
+    return Section(text=text, checks=checks, tables=(table,), data=data)
+
+
+def separations_section(runs):
+    """The separation intervals of the paper's model."""
+    separated = runs.separated
+    table = Table(
+        "paper_example_separations", "Separation intervals (paper model: odd basis, N = 5, "
+        "event integrator), s",
+        ["wheel", "start", "end", "length"],
+        [[w, a, b, b - a] for j, w in enumerate(WHEELS)
+         for a, b in separated.separation_intervals[j]])
+    return Section(tables=(table,),
+                   data={"separation_intervals_s":
+                         separated.summary()["separation_intervals_s"]})
+
+
+def interpretation_rows(runs):
+    """``[question, choice here, alternative, effect]`` for every interpretation."""
+    scenario, separated = runs.scenario, runs.separated
+    full_finest = list(runs.full_runs)[-1]
+
+    def effect(run):
+        return "; ".join(f"{w} {run.contact_loss_time[w] - separated.contact_loss_time[w]:+.3e} s"
+                         for w in WHEELS)
+
+    singular = CoupledSystem(scenario, galerkin_road(scenario, 5)).operators((0, 0))[1]
+    smallest = float(np.linalg.svd(singular, compute_uv=False).min())
+    left_first = simulate(scenario.replace(offset=-scenario.profile.offset))
+    standard_g = simulate(scenario.replace(gravity=9.80665))
+    return [
+        ["Sine basis (MODEL_NOTES 2.1)", "odd sin((2l-1) pi y/L), as published (default)",
+         f"complete basis sin(n pi y/L), N = {full_finest}", effect(runs.full_runs[full_finest])],
+        ["Contact length and pressure law (2.2)", "cancelled analytically",
+         "any of the four laws of Fig. 4", "none: bit-identical motion (invariance study)"],
+        ["Contact state at t = 0, Eq. (50) (2.3)",
+         "both wheels in contact (Eq. 52, Sec. 3.4 step 6)", "s1 = s2 = 0 as Eq. (50) writes",
+         f"no static state: K(0, 0) is singular (smallest singular value {smallest:.1e}: the "
+         "vehicle is a free body)"],
+        ["Bump order (2.4)", "d = +1 m: right bump first, left 1 m later",
+         "left bump first (d = -1 m)", effect(left_first)],
+        ["g, not stated", "9.81 m/s^2", "9.80665 m/s^2", effect(standard_g)],
+        ["Newmark parameters of Sec. 3.4, not stated",
+         "event integrator (exact); paper procedure with beta = 1/4, gamma = 1/2",
+         "the paper's procedure at dt = 1e-4 s", effect(runs.paper_way)],
+        ["Contact at Qbar = 0 exactly", "contact (Eq. 6: Qbar >= 0)", "separation",
+         "none: a set of measure zero in time"],
+        ["Contact length of a round wheel (2.2)", "chord 2 sqrt(2 r_w dz - dz^2)",
+         "any other length law", "none on the motion; pressures only"],
+    ]
+
+
+def interpretations_section(runs):
+    """Every interpretation where the paper is ambiguous, with its alternative's effect."""
+    return Section(tables=(Table(
+        "paper_example_interpretations", "Interpretations where the paper is ambiguous, "
+        "and the effect of the alternative on the total contact-loss time",
+        ["question", "choice here", "alternative", "effect on contact-loss time"],
+        interpretation_rows(runs)),))
+
+
+def observations_section(runs):
+    """The paper's observations (odd-basis symmetry, separation lowers the peak), its figures."""
+    separated, bonded = runs.separated, runs.bonded
+    peak_separated = float(np.abs(separated.body_acceleration).max())
+    peak_bonded = float(np.abs(bonded.body_acceleration).max())
+    checks = (
+        Check("odd basis: road deflection equal under both wheels (max difference)",
+              float(np.abs(separated.road_deflection[:, 0]
+                           - separated.road_deflection[:, 1]).max()),
+              0.0, 1e-15, "m", "MODEL_NOTES 2.1: every odd mode is symmetric about L/2"),
+        Check("separation reduces the peak body acceleration (paper, Sec. 4 b)",
+              peak_separated / peak_bonded, 0.0, 1.0,
+              note="the paper's observation: amplitudes are larger without separation"),
+    )
+    figures = tuple(
+        Figure(name, f"Like the paper's {name[:4].replace('fig', 'Fig. ')}: "
+               f"{PAPER_FIGURES[name][0]}, with and without separation "
+               "(odd basis, N = 5, event integrator).",
+               lambda figure, name=name: draw_paper_figure(figure, name, [separated, bonded]),
+               figure_size(name, 2)) for name in PAPER_FIGURES)
+    return Section(checks=checks, figures=figures, data={
+        "peak_body_vertical_acceleration_m_s2": {"with_separation": peak_separated,
+                                                 "without_separation": peak_bonded}})
+
+
+def paper_example_study(quick=False):
+    """Reproduce Sec. 4; see the module docstring."""
+    started = time.perf_counter()
+    runs = run_example(quick)
+    result = merge_sections("paper_example", "The paper's example reproduced", [
+        contact_loss_section(runs), separations_section(runs), interpretations_section(runs),
+        observations_section(runs)])
+    result.seconds = time.perf_counter() - started
+    return result

@@ -65,7 +65,7 @@ from fem_reference.mesh import interval_element_counts, mandatory_nodes, patch_p
 from fem_reference.road_model_fem import fem_road, fem_road_on_nodes
 from galerkin import simulate
 from galerkin.road_models.sine import galerkin_road
-from galerkin.scenario import Scenario, paper_scenario
+from galerkin.scenario import paper_scenario
 from galerkin.stability import UnstableDiscretisationWarning
 from galerkin.static import static_state
 from galerkin.system import CoupledSystem
