@@ -326,8 +326,10 @@ class _FirstOrderSystem:
     def jacobian(self, contact):
         """``df/dx`` in contact state ``contact`` (constant), as a dense matrix.
 
-        Dense even for a sparse road: ``M^-1 K`` of a consistent FE mass is
-        full, and a dense LU of that size is faster than a sparse one.
+        Dense even for a sparse road: with a consistent FE mass the lower
+        block ``-M^-1 [K, C]`` is full anyway. (The FE road works, but its
+        spurious modes, up to ~1e6 rad/s, make it slow: over 15 minutes for
+        1.2 s on 32 elements with Radau at rtol 1e-6.)
         """
         damping, stiffness = self.system.operators(contact)
         if sp.issparse(stiffness):
