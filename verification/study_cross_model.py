@@ -51,6 +51,7 @@ from galerkin.threads import single_threaded_blas
 from fem_reference.road_model_fem import fem_road
 
 from .convergence import fitted_order
+from .references import beam_frequencies
 from .runs import Run, Runner
 from .study import Check, Figure, Section, Table, merge_sections
 
@@ -826,10 +827,8 @@ def _high_modes(setting):
     cutoff = int(round(2 * beam.length / vehicle.wheel_width))  # patch-load sinc zero
 
     def beam_mode(n):
-        return math.sqrt((beam.foundation_stiffness + beam.bending_stiffness_per_width
-                          * (n * math.pi / beam.length) ** 4) / beam.mass_per_area)
+        return float(beam_frequencies(beam, n))
 
-    # TODO(merge): verification.references
     modes = ((beam_mode(40), "beam mode n=40"),
              (omega_galerkin, f"beam mode n={setting.finest_modes} (Galerkin highest)"),
              (beam_mode(cutoff), f"beam mode n={cutoff} (patch-load cut-off 2L/b_L)"),
