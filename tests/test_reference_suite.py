@@ -46,7 +46,7 @@ def reference_history(case):
 
 def test_committed_suite_has_every_case_and_stays_small():
     assert sorted(p.name for p in DEFAULT_DIRECTORY.iterdir() if p.is_dir()) == sorted(CASES)
-    assert len(CASES) >= 8
+    assert len(CASES) >= 9
     size = sum(p.stat().st_size for p in DEFAULT_DIRECTORY.rglob("*") if p.is_file())
     assert size < 20e6
     for name in CASES:
@@ -229,3 +229,28 @@ def test_copied_case_directory_is_accepted(tmp_path, paper_case):
     history = reference_history(paper_case)
     write_csv(tmp_path / "theirs.csv", history)
     assert compare_path(copy, tmp_path / "theirs.csv").passed
+
+
+def test_an_independent_solve_ivp_solution_passes(tmp_path, capsys):
+    """scipy's DOP853 with events and kink restarts (verification/references.py), written to
+    CSV under its own column names and mapped: it agrees with the exact propagation to about
+    1e-12 m at rtol 1e-12, well inside the `paper` case's tolerances (about 1e-10 m, 1e-9 s)."""
+    from verification.references import solve_ivp_reference
+
+    case = CASES["paper"]
+    ivp = solve_ivp_reference(case.scenario(), rtol=1e-12, atol=1e-14, record_outputs=True,
+                              **case.road_options)
+    times = np.arange(ivp.outputs.shape[0]) * case.scenario().run.time_step
+    theirs = {"t": times, "zb": ivp.outputs[:, 0], "phib": ivp.outputs[:, 1],
+              "zc": ivp.outputs[:, 2], "phic": ivp.outputs[:, 3]}
+    write_csv(tmp_path / "ivp.csv", theirs)
+    (tmp_path / "ivp.json").write_text(json.dumps({
+        "switches": [{"time_s": s.time, "wheel": ("left", "right")[s.wheel],
+                      "contact": s.contact} for s in ivp.switches],
+        "contact_loss_time_s": ivp.contact_loss_time}))
+    status, text, _ = cli(capsys, "compare", "paper", str(tmp_path / "ivp.csv"), "--columns",
+                          "t=time_s,zb=body_bounce_m,phib=body_roll_rad,zc=axle_bounce_m,"
+                          "phic=axle_roll_rad")
+    assert status == 0, text
+    status, text, _ = cli(capsys, "compare", "paper", str(tmp_path / "ivp.json"))
+    assert status == 0, text

@@ -32,6 +32,7 @@ import dataclasses
 from dataclasses import dataclass, field
 
 from galerkin.road_profile import ParabolicBumps
+from galerkin.road_profile_iso import ISO8608Profile
 from galerkin.scenario import paper_scenario
 
 TARGETS = ("discrete", "continuous")
@@ -116,6 +117,14 @@ def _overlapping_bumps():
     return paper_scenario().replace(**{"profile.offset": 0.2})
 
 
+def _iso_random_road():
+    # ISO 8608 class E, correlated tracks (galerkin/road_profile_iso.py): 5 cm
+    # samples, so the event integrator meets a kink every 18 ms at 10 km/h; class
+    # E is the first whose roughness lifts a wheel of the paper's car (C and D do not)
+    return dataclasses.replace(paper_scenario(), profile=ISO8608Profile(
+        road_class="E", spacing=0.05, length=20.0, seed=8608))
+
+
 _ODD_5 = {"modes": 5, "basis": "odd"}
 _FULL_40 = {"modes": 40, "basis": "full"}
 
@@ -159,5 +168,10 @@ CASES = {case.name: case for case in (
         "deflection over its patch, weighted as its load is spread.",
         "discrete", _paper, road_options={"modes": 20, "basis": "full"},
         tyre_reading="patch-mean"),
+    ReferenceCase(
+        "iso-random-road", "an ISO 8608 class E random road, complete basis N = 40",
+        "A seeded random road (harmonic superposition, correlated tracks), linear between "
+        "samples every 5 cm: 280 road kinks in 5 s, and brief separations of the right wheel.",
+        "continuous", _iso_random_road, road_options=_FULL_40),
 )}
 """The suite's cases by name, in suite order."""
