@@ -25,7 +25,8 @@ the virtual-work (Lagrangian) form of the road equations the load vector *is*
 the patch-mean reading. A model may scale its rows differently; ``row_scale``
 holds the factors that bring its rows to that form:
 ``diag(row_scale) @ load_j == patch_mean_reading_j`` and
-``diag(row_scale) @ M_r`` is the physical (symmetric) mass matrix. With the
+``diag(row_scale) @ M_r`` is the physical (symmetric) mass matrix; ``diag(row_scale) @ K_r``
+must be symmetric too (the elastic energy of the energy accounting assumes it). With the
 patch-mean reading the coupled system is therefore symmetric after this row
 scaling and passive (MODEL_NOTES 2.6-2.7; :mod:`galerkin.stability`).
 """
@@ -85,7 +86,7 @@ class RoadModel:
         Factors bringing the road rows to virtual-work form (module
         docstring): 1 for the FE road (rows per unit length), the modal mass
         over ``rho h_B`` (``L b_B / 2``) for the sine road. Needed only for
-        energy accounting (:func:`galerkin.stability.energy_balance`).
+        energy accounting (:func:`galerkin.energy.energy_balance`).
     """
 
     name: str
