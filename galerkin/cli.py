@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -26,7 +25,7 @@ from .errors import ChatteringError, ParameterError
 from .integrators import METHODS
 from .road_models import BASES, TYRE_READINGS, road_model_names, road_option_names
 from .road_profile import WHEELS
-from .scenario import SCENARIOS, named_scenario
+from .scenario import SCENARIOS
 from .simulate import UnstableDiscretisationError, simulate
 from .stability import METHODS as STABILITY_METHODS
 
@@ -164,14 +163,9 @@ def _add_scenario_command(commands):
 def scenario_source(text):
     """The scenario named ``text`` (:data:`~galerkin.scenario.SCENARIOS`) or read
     from the scenario file ``text``."""
-    from .scenario_file import read_scenario
+    from .scenario_file import scenario_from_source
 
-    if text in SCENARIOS:
-        return named_scenario(text)
-    if text.endswith(".toml") or os.path.isfile(text):
-        return read_scenario(Path(text))
-    raise ParameterError("--scenario", text, "a named scenario (" + ", ".join(sorted(SCENARIOS))
-                         + ") or a scenario file (.toml)")
+    return scenario_from_source(text, name="--scenario")
 
 
 def _chosen_scenario(arguments):

@@ -406,3 +406,23 @@ def scenario_to_toml(scenario):
 
 
 __all__ = ["read_scenario", "scenario_to_toml", "ScenarioFileError", "PROFILE_KINDS"]
+
+
+def scenario_from_source(source, name="scenario"):
+    """The scenario named ``source`` (:data:`~galerkin.scenario.SCENARIOS`) or read from
+    the scenario file at path ``source``.
+
+    ``name`` is the parameter the error names (``"--scenario"``, ``"base"``, ...).
+
+    >>> scenario_from_source("paper").name
+    'paper'
+    """
+    from .scenario import SCENARIOS, named_scenario
+
+    source = str(source)
+    if source in SCENARIOS:
+        return named_scenario(source)
+    if source.endswith(".toml") or os.path.isfile(source):
+        return read_scenario(Path(source))
+    raise ParameterError(name, source, "a named scenario (" + ", ".join(sorted(SCENARIOS))
+                         + ") or a scenario file (.toml)")

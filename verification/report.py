@@ -35,6 +35,7 @@ STUDIES = {
     "stability": "verification.study_stability:stability_study",
     "speed": "verification.study_speed:speed_study",
     "profiles": "verification.study_profiles:profiles_study",
+    "sweep": "verification.study_sweep:sweep_study",
 }
 """Studies in report order: key -> ``"module:function"``."""
 

@@ -35,20 +35,19 @@ def _progress(total, quiet):
                 desc="sweep")
 
 
-def _serial(pending, spec, store, bar):
+def _serial(pending, scenario, spec, store, bar):
     for run, point in pending:
-        store.append(run, point, run_point(spec.base, spec.changes, spec.options, point))
+        store.append(run, point, run_point(scenario, spec.options, point))
         bar.update()
 
 
-def _windowed(submit, pending, spec, store, bar, window, wait_first):
+def _windowed(submit, pending, scenario, spec, store, bar, window, wait_first):
     """Keep ``window`` runs in flight through ``submit``; record each as it ends."""
     queue = iter(pending)
     in_flight = {}
     try:
         for run, point in queue:
-            in_flight[submit(run_point, spec.base, spec.changes, spec.options, point)] = \
-                (run, point)
+            in_flight[submit(run_point, scenario, spec.options, point)] = (run, point)
             while len(in_flight) >= window:
                 for future in wait_first(list(in_flight)):
                     run_done, point_done = in_flight.pop(future)
@@ -64,17 +63,17 @@ def _windowed(submit, pending, spec, store, bar, window, wait_first):
             future.cancel()
 
 
-def _processes(pending, spec, store, bar, workers):
+def _processes(pending, scenario, spec, store, bar, workers):
     import multiprocessing
 
     # fork starts workers in milliseconds; each run limits BLAS to one thread itself
     context = multiprocessing.get_context("fork" if sys.platform == "linux" else "spawn")
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        _windowed(pool.submit, pending, spec, store, bar, 2 * workers,
+        _windowed(pool.submit, pending, scenario, spec, store, bar, 2 * workers,
                   lambda futures: wait(futures, return_when=FIRST_COMPLETED).done)
 
 
-def _dask(pending, spec, store, bar, address):
+def _dask(pending, scenario, spec, store, bar, address):
     try:
         from distributed import Client, wait as dask_wait
     except ImportError:
@@ -83,8 +82,9 @@ def _dask(pending, spec, store, bar, address):
     client = address if isinstance(address, Client) else Client(address)
     try:
         window = 2 * max(1, sum(client.nthreads().values()))
-        _windowed(lambda f, *a: client.submit(f, *a, pure=False), pending, spec, store, bar,
-                  window, lambda futures: dask_wait(futures, return_when="FIRST_COMPLETED").done)
+        _windowed(lambda f, *a: client.submit(f, *a, pure=False), pending, scenario, spec,
+                  store, bar, window,
+                  lambda futures: dask_wait(futures, return_when="FIRST_COMPLETED").done)
     finally:
         if not isinstance(address, Client):
             client.close()
@@ -116,16 +116,17 @@ def run_sweep(spec, directory, workers=None, dask=None, quiet=False):
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ParameterError("--workers", workers, "a positive integer")
     points = design_points(spec).values
+    scenario = spec.scenario()
     with SweepStore(directory, spec) as store:
         done = store.done()
         pending = [(run, point) for run, point in enumerate(points) if run not in done]
         with _progress(len(pending), quiet) as bar:
             if dask is not None:
-                _dask(pending, spec, store, bar, dask)
+                _dask(pending, scenario, spec, store, bar, dask)
             elif workers == 1 or len(pending) <= 1:
-                _serial(pending, spec, store, bar)
+                _serial(pending, scenario, spec, store, bar)
             else:
-                _processes(pending, spec, store, bar, workers)
+                _processes(pending, scenario, spec, store, bar, workers)
         return store.sorted_rows()
 
 

@@ -5,7 +5,8 @@ or any other named error of the solver - is a row with ``status = "failed"``
 and the error, not the end of the sweep. The summary quantities are
 deterministic; only ``wall_time_s`` is not.
 
->>> row = run_point("paper", {"duration": 1.2}, {}, {})
+>>> from galerkin.scenario import paper_scenario
+>>> row = run_point(paper_scenario().replace(duration=1.2), {}, {})
 >>> row["status"], round(row["left_contact_loss_time_s"], 6)
 ('ok', 0.057027)
 """
@@ -19,7 +20,6 @@ import numpy as np
 
 from ..errors import ChatteringError, ParameterError
 from ..road_profile import WHEELS
-from ..scenario import named_scenario
 from .spec import INTEGER_OPTIONS
 
 SUMMARY_COLUMNS = (
@@ -54,6 +54,15 @@ def summary_row(result):
     return {name: row[name] for name in SUMMARY_COLUMNS}
 
 
+def uses_summary_mode():
+    """True when :func:`galerkin.simulate` offers ``record="summary"`` (no histories)."""
+    import inspect
+
+    from .. import simulate
+
+    return "record" in inspect.signature(simulate).parameters
+
+
 def split_point(point):
     """``(scenario changes, simulate options)`` of a design point."""
     changes = {k: v for k, v in point.items() if k not in INTEGER_OPTIONS}
@@ -61,15 +70,13 @@ def split_point(point):
     return changes, options
 
 
-def run_point(base, changes, options, point):
-    """Run the design point ``point`` on the named scenario ``base``.
+def run_point(scenario, options, point):
+    """Run the design point ``point`` on ``scenario``.
 
     Parameters
     ----------
-    base : str
-        Named scenario.
-    changes : dict
-        Scenario changes common to every run (``[set]`` of the specification).
+    scenario : Scenario
+        The sweep's base scenario with its common changes.
     options : dict
         Keyword arguments of :func:`galerkin.simulate` common to every run.
     point : dict
@@ -86,9 +93,13 @@ def run_point(base, changes, options, point):
     started = time.perf_counter()
     varied_changes, varied_options = split_point(point)
     try:
-        scenario = named_scenario(base).replace(**{**changes, **varied_changes})
-        result = simulate(scenario, **{**options, **varied_options})
-        row = dict(summary_row(result), status="ok", error="")
+        arguments = {**options, **varied_options}
+        if uses_summary_mode():
+            summary = simulate(scenario.replace(**varied_changes), record="summary", **arguments)
+            row = dict(summary.row(), status="ok", error="")
+        else:
+            result = simulate(scenario.replace(**varied_changes), **arguments)
+            row = dict(summary_row(result), status="ok", error="")
     except (ParameterError, ChatteringError, UnstableDiscretisationError) as error:
         row = dict(dict.fromkeys(SUMMARY_COLUMNS, math.nan), status="failed",
                    error=f"{type(error).__name__}: {error}")

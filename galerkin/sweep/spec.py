@@ -3,7 +3,7 @@
 A sweep specification is a TOML file (or the same from command-line
 options)::
 
-    base = "paper"                 # a named scenario
+    base = "paper"                 # a named scenario or a scenario file (.toml)
     design = "grid"                # grid | random | latin | sobol | morris
     samples = 64                   # points of random/latin; base samples of sobol/morris
     seed = 1                       # for every design that draws
@@ -36,7 +36,6 @@ import tomllib
 from dataclasses import dataclass, field
 
 from ..errors import ParameterError
-from ..scenario import SCENARIOS, named_scenario
 
 DESIGNS = ("grid", "random", "latin", "sobol", "morris")
 """Sampling designs: full grid, uniform random, Latin hypercube, Saltelli-Sobol
@@ -103,7 +102,7 @@ class SweepSpec:
     Attributes
     ----------
     base : str
-        Named scenario (:data:`galerkin.scenario.SCENARIOS`).
+        Named scenario (:data:`galerkin.scenario.SCENARIOS`) or scenario file.
     design : str
         One of :data:`DESIGNS`.
     parameters : tuple of Parameter
@@ -126,8 +125,6 @@ class SweepSpec:
     options: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        if self.base not in SCENARIOS:
-            raise ParameterError("base", self.base, "one of " + ", ".join(SCENARIOS))
         if self.design not in DESIGNS:
             raise ParameterError("design", self.design, "one of " + ", ".join(DESIGNS))
         for name, value, low in (("samples", self.samples, 1), ("seed", self.seed, 0)):
@@ -138,11 +135,17 @@ class SweepSpec:
         names = [p.name for p in self.parameters]
         if len(set(names)) != len(names):
             raise ParameterError("vary", names, "each parameter once")
-        scenario = named_scenario(self.base).replace(**self.changes)  # names a bad key
+        scenario = self.scenario()  # names a bad base or a bad [set] key
         for parameter in self.parameters:
             if parameter.name not in INTEGER_OPTIONS:
                 scenario.replace(**{parameter.name: parameter.low})  # names it if unknown
                 scenario.replace(**{parameter.name: parameter.high})
+
+    def scenario(self):
+        """The base scenario with the common changes (``[set]``) applied."""
+        from ..scenario_file import scenario_from_source
+
+        return scenario_from_source(self.base, name="base").replace(**self.changes)
 
     # -- construction --------------------------------------------------------
     @classmethod
@@ -197,8 +200,9 @@ class SweepSpec:
                          for p in self.parameters}}
 
     def fingerprint(self):
-        """SHA-256 of :meth:`as_dict`: results of one sweep belong to one spec."""
-        text = json.dumps(self.as_dict(), sort_keys=True, default=str)
+        """SHA-256 of :meth:`as_dict` and of the resolved scenario: results of one
+        sweep belong to one specification (an edited base file is another sweep)."""
+        text = json.dumps(self.as_dict(), sort_keys=True, default=str) + self.scenario().to_toml()
         return hashlib.sha256(text.encode()).hexdigest()
 
 

@@ -75,6 +75,7 @@ class SweepStore:
         self._lock()
         try:
             self._check_spec()
+            self._drop_cut_row()
             self.rows = self._read_journal()
             new = not (self.directory / "results.csv").exists()
             self._handle = open(self.directory / "results.csv", "a", newline="",
@@ -141,6 +142,16 @@ class SweepStore:
         temporary = path.with_name(".spec.json.tmp")
         temporary.write_text(json.dumps(record, indent=2, default=str) + "\n")
         os.replace(temporary, path)
+
+    def _drop_cut_row(self):
+        """Truncate a last row that a kill cut short (no final newline): it runs again."""
+        path = self.directory / "results.csv"
+        if not path.exists():
+            return
+        data = path.read_bytes()
+        if data and not data.endswith(b"\n"):
+            with open(path, "r+b") as handle:
+                handle.truncate(data.rfind(b"\n") + 1)
 
     def _read_journal(self):
         path = self.directory / "results.csv"

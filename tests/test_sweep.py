@@ -1,0 +1,179 @@
+"""Parameter sweeps: specifications, designs, resumable results, executors, sensitivity."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from galerkin import simulate
+from galerkin.cli import main
+from galerkin.errors import ParameterError
+from galerkin.scenario import paper_scenario
+from galerkin.sweep import SweepLockedError, SweepSpec, design_points, read_results, run_sweep
+from galerkin.sweep.analysis import sensitivity
+from galerkin.sweep.run import SUMMARY_COLUMNS, run_point
+from galerkin.sweep.store import SweepStore
+
+SHORT = "[set]\nduration = 1.2\n"  # covers both of the paper's separations
+
+
+def spec_of(text):
+    return SweepSpec.from_text(text + "\n" + SHORT)
+
+
+def without_timing(rows):
+    return [{k: v for k, v in row.items() if k != "wall_time_s"} for row in rows]
+
+
+# ----------------------------------------------------------------- specifications
+def test_grid_design_is_the_tensor_product_in_a_fixed_order():
+    spec = spec_of('[vary]\nspeed = {low = 2.0, high = 4.0, count = 3}\n'
+                   'modes = {values = [5, 7]}\n')
+    values = design_points(spec).values
+    assert len(values) == 6
+    assert values[:2] == [{"speed": 2.0, "modes": 5}, {"speed": 2.0, "modes": 7}]
+    assert all(isinstance(v["modes"], int) for v in values)
+
+
+@pytest.mark.parametrize("design, runs", [("random", 16), ("latin", 16), ("sobol", 16 * 4),
+                                          ("morris", 16 * 3)])
+def test_drawn_designs_have_their_run_counts_stay_in_range_and_repeat_by_seed(design, runs):
+    """Sobol (Saltelli, first and total order): N (D + 2); Morris: N (D + 1); D = 2."""
+    text = (f'design = "{design}"\nsamples = 16\nseed = 3\n[vary]\n'
+            'speed = [2.0, 4.0]\n"vehicle.tyre_damping" = [1000.0, 5000.0]\n')
+    first, again = design_points(spec_of(text)), design_points(spec_of(text))
+    assert len(first.values) == runs
+    speeds = np.array([v["speed"] for v in first.values])
+    assert speeds.min() >= 2.0 and speeds.max() <= 4.0
+    assert first.values == again.values
+    other = design_points(spec_of(text.replace("seed = 3", "seed = 4")))
+    assert other.values != first.values
+
+
+@pytest.mark.parametrize("text, name", [
+    ('[vary]\nspeeed = [1.0, 2.0]\n', "parameter name"),
+    ('[vary]\nspeed = [2.0, 1.0]\n', "vary.speed.high"),
+    ('design = "halton"\n[vary]\nspeed = [1.0, 2.0]\n', "design"),
+    ('[vary]\n', "vary"),
+    ('sample = 3\n[vary]\nspeed = [1.0, 2.0]\n', "sweep key"),
+    ('[vary]\nspeed = {low = 1.0, high = 2.0, cnt = 3}\n', "vary.speed.cnt"),
+    ('[vary]\nspeed = [1.0, 2.0\n', "sweep specification"),
+])
+def test_bad_specifications_name_what_is_wrong(text, name):
+    with pytest.raises(ParameterError) as error:
+        spec_of(text)
+    assert error.value.name == name
+
+
+# ----------------------------------------------------------------- runs
+def test_a_run_row_matches_simulate_and_a_failed_run_is_a_row():
+    scenario = paper_scenario().replace(duration=1.2)
+    row = run_point(scenario, {}, {"speed": 3.0})
+    result = simulate(scenario.replace(speed=3.0))
+    assert row["status"] == "ok"
+    assert row["left_contact_loss_time_s"] == result.contact_loss_time["left"]
+    assert row["switches"] == len(result.switches)
+    assert row["right_peak_tyre_force_N"] == result.tyre_forces[:, 1].max()
+    failed = run_point(scenario, {}, {"modes": 0})
+    assert failed["status"] == "failed" and "modes" in failed["error"]
+    assert all(math.isnan(failed[name]) for name in SUMMARY_COLUMNS)
+
+
+# ----------------------------------------------------------------- results on disk
+GRID = '[vary]\nspeed = {low = 2.0, high = 4.0, count = 4}\n'
+
+
+def test_resume_skips_finished_runs_and_a_cut_row_runs_again(tmp_path):
+    spec = spec_of(GRID)
+    full = run_sweep(spec, tmp_path / "a", workers=1, quiet=True)
+    journal = (tmp_path / "a" / "results.csv").read_text().splitlines()
+    # a sweep killed while writing its third row: two rows and a cut line remain
+    (tmp_path / "b").mkdir()
+    (tmp_path / "b" / "spec.json").write_text((tmp_path / "a" / "spec.json").read_text())
+    (tmp_path / "b" / "results.csv").write_text("\n".join(journal[:3]) + "\n"
+                                                + journal[3][:25])
+    resumed = run_sweep(spec, tmp_path / "b", workers=1, quiet=True)
+    assert without_timing(resumed) == without_timing(full)
+    walls = {row["run"]: row["wall_time_s"] for row in read_results(tmp_path / "b")}
+    assert walls[0] == full[0]["wall_time_s"] and walls[1] == full[1]["wall_time_s"]
+
+
+def test_another_specification_and_a_second_writer_are_refused(tmp_path):
+    spec = spec_of(GRID)
+    run_sweep(spec, tmp_path, workers=1, quiet=True)
+    other = spec_of(GRID.replace("count = 4", "count = 5"))
+    with pytest.raises(ParameterError, match="different specification"):
+        run_sweep(other, tmp_path, workers=1, quiet=True)
+    with SweepStore(tmp_path, spec):
+        with pytest.raises(SweepLockedError, match="holds"):
+            run_sweep(spec, tmp_path, workers=1, quiet=True)
+    assert not (tmp_path / ".sweep.lock").exists()
+
+
+def test_parquet_holds_the_same_rows_sorted(tmp_path):
+    import pyarrow.parquet as pq
+
+    rows = run_sweep(spec_of(GRID), tmp_path, workers=1, quiet=True)
+    table = pq.read_table(tmp_path / "results.parquet").to_pylist()
+    assert [r["run"] for r in table] == [0, 1, 2, 3]
+    assert [r["left_contact_loss_time_s"] for r in table] == \
+        [r["left_contact_loss_time_s"] for r in rows]
+
+
+# ----------------------------------------------------------------- executors
+def test_two_worker_processes_give_the_serial_results(tmp_path):
+    spec = spec_of(GRID)
+    serial = run_sweep(spec, tmp_path / "serial", workers=1, quiet=True)
+    parallel = run_sweep(spec, tmp_path / "parallel", workers=2, quiet=True)
+    assert without_timing(parallel) == without_timing(serial)
+
+
+def test_a_dask_local_cluster_of_two_workers_gives_the_serial_results(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    spec = spec_of(GRID)
+    serial = run_sweep(spec, tmp_path / "serial", workers=1, quiet=True)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        on_dask = run_sweep(spec, tmp_path / "dask", dask=client, quiet=True)
+    assert without_timing(on_dask) == without_timing(serial)
+
+
+# ----------------------------------------------------------------- sensitivity
+def test_sobol_indices_find_the_parameter_that_does_nothing(tmp_path):
+    """The wheel radius sets only the contact length and pressure, not the motion
+    (docs/model.md §2.2): its total Sobol index is exactly 0, the speed's is not."""
+    spec = spec_of('design = "sobol"\nsamples = 8\nseed = 1\n[vary]\n'
+                   'speed = [2.0, 4.0]\n"vehicle.wheel_radius" = [0.3, 0.6]\n')
+    rows = run_sweep(spec, tmp_path, workers=1, quiet=True)
+    indices = sensitivity(spec, rows)
+    left = indices["left_contact_loss_time_s"]
+    assert left["vehicle.wheel_radius"]["ST"] == 0.0
+    assert left["speed"]["ST"] > 0.5
+    with pytest.raises(ParameterError, match="sobol"):
+        sensitivity(spec_of(GRID), rows)
+
+
+# ----------------------------------------------------------------- command line
+def test_cli_sweep_writes_results_map_and_sensitivity(tmp_path, capsys):
+    out = tmp_path / "sweep"
+    status = main(["sweep", "--vary", "speed=2:4:3", "--vary", "profile.right_height=0.1:0.14:2",
+                   "--set", "duration=1.2", "--out", str(out), "--workers", "1", "--quiet"])
+    assert status == 0
+    assert "6 runs (0 failed)" in capsys.readouterr().out
+    assert (out / "contact_loss_map.png").is_file() and (out / "results.parquet").is_file()
+    spec = json.loads((out / "spec.json").read_text())["spec"]
+    assert spec["vary"]["speed"]["count"] == 3
+    status = main(["sweep", "--design", "morris", "--samples", "4", "--vary", "speed=2:4",
+                   "--vary", "vehicle.tyre_damping=40000:80000", "--set", "duration=1.2",
+                   "--out", str(tmp_path / "morris"), "--workers", "1", "--analyse", "--quiet"])
+    assert status == 0
+    indices = json.loads((tmp_path / "morris" / "sensitivity.json").read_text())["indices"]
+    assert set(indices["left_contact_loss_time_s"]["speed"]) == {"mu_star", "mu_star_conf",
+                                                                 "sigma"}
+
+
+def test_cli_sweep_bad_input_exits_2(tmp_path, capsys):
+    status = main(["sweep", "--vary", "speed=4:2", "--out", str(tmp_path / "x"), "--quiet"])
+    assert status == 2 and "vary.speed.high" in capsys.readouterr().err
