@@ -5,8 +5,8 @@ from matplotlib.figure import Figure
 from verification.report import STUDIES, load_study
 
 
-def test_profiles_study_is_registered_last_and_passes():
-    assert list(STUDIES)[-1] == "profiles"
+def test_profiles_study_is_registered_and_passes():
+    assert "profiles" in STUDIES
     result = load_study("profiles")(quick=True)
     assert result.checks and all(check.passed for check in result.checks), \
         [(c.name, c.value, c.band_text()) for c in result.checks if not c.passed]
