@@ -21,6 +21,18 @@ a finite-element road has thousands of coordinates and spurious modes up to
   ``1/h`` (the FE road's, or a sine basis at large N) are not resolved and
   leave an offset of about one step (measured: 1.1e-4 s at dt = 1e-4 s for
   the complete basis at N = 320 and the FE road; ``verification/study_spatial.py``).
+
+Runs of regular steps (no road-slope jump in them) are taken as blocks by
+:class:`~galerkin.integrators.implicit_kernel.AlphaSteps` (five compiled calls
+per step, operators prepared once per step size) and scanned for switches
+at once; the first step of a block that the rule above flags is then
+treated as here, step by step. The scan skips only the root search of
+wheels whose interpolant stays clearly above zero (:data:`CLEAR_MARGIN`), so
+it flags the same steps as checking each step by itself. Against the
+former step-by-step sparse LU solves the outputs differ by round-off: the
+switch instants by at most 2e-13 s (3e-12 s in the chattering rho_inf = 1
+case), the vehicle histories by 1e-11 relative - as much as regrouping one
+sum of the former code changes it (``tests/test_implicit_kernel.py``).
 """
 
 from __future__ import annotations
@@ -33,7 +45,15 @@ import scipy.sparse.linalg as spla
 from ..errors import ParameterError
 from .base import Integrator
 from .common import ContactTracker, Progress
-from .switching import StepEnds, earliest_switch, interpolated_switch
+from .implicit_kernel import AlphaCoefficients, AlphaSteps
+from .switching import (StepEnds, earliest_switch, hermite_coefficients, hermite_minimum,
+                        interpolated_switch, may_dip)
+
+CLEAR_MARGIN = 1e-6
+"""A wheel whose Hermite interpolant stays above ``CLEAR_MARGIN`` times the
+size of its coefficients over the step cannot have a root that
+:func:`~galerkin.integrators.switching.first_downward_root` accepts (its
+round-off is ~1e-9 of that size), so the block scan skips its root search."""
 
 
 class EventImplicit(Integrator):
@@ -73,7 +93,7 @@ class EventImplicit(Integrator):
         self.substeps = substeps
         self.dt = system.scenario.run.time_step
         self.h = self.dt / substeps
-        self._solvers = {}
+        self._regular_steps = None
         self._mass_solve = self._factor(system.mass)
         self._tolerance = 1e-9 * max(float(np.max(np.abs(initial.tyre_forces))), 1.0)
 
@@ -89,18 +109,15 @@ class EventImplicit(Integrator):
         factor = la.lu_factor(matrix)
         return lambda rhs: la.lu_solve(factor, rhs)
 
-    def _solver(self, state, step):
-        key = (state, step)
-        if key in self._solvers:
-            return self._solvers[key]
-        damping, stiffness = self.system.operators(state)
-        effective = (1.0 - self.alpha_m) * self.system.mass \
-            + (1.0 - self.alpha_f) * self.gamma * step * damping \
-            + (1.0 - self.alpha_f) * self.beta * step * step * stiffness
-        solve = self._factor(effective)
-        if step == self.h:  # only the regular step is worth keeping
-            self._solvers[key] = solve
-        return solve
+    def _coefficients(self, step):
+        return AlphaCoefficients(self.alpha_m, self.alpha_f, self.beta, self.gamma, step)
+
+    @property
+    def _regular(self):
+        """The stepper of the regular step ``h`` (built on first use)."""
+        if self._regular_steps is None:
+            self._regular_steps = AlphaSteps(self.system, self._coefficients(self.h))
+        return self._regular_steps
 
     # -- dynamics -----------------------------------------------------------
     def _road(self, polynomial, tau):
@@ -116,18 +133,11 @@ class EventImplicit(Integrator):
         return self._mass_solve(load - damping @ v - stiffness @ q)
 
     def _step(self, state, q, v, a, polynomial, tau, step):
-        """One generalized-alpha step of size ``step`` from road time ``tau``."""
-        am, af, beta, gamma = self.alpha_m, self.alpha_f, self.beta, self.gamma
-        damping, stiffness = self.system.operators(state)
-        height, rate = self._road(polynomial, tau + (1.0 - af) * step)
-        load = self.system.forcing(state, height, rate)
-        q_pred = q + step * v + step * step * (0.5 - beta) * a
-        v_pred = v + step * (1.0 - gamma) * a
-        rhs = load - am * (self.system.mass @ a) \
-            - damping @ ((1.0 - af) * v_pred + af * v) \
-            - stiffness @ ((1.0 - af) * q_pred + af * q)
-        a_new = self._solver(state, step)(rhs)
-        return q_pred + step * step * beta * a_new, v_pred + step * gamma * a_new, a_new
+        """One generalized-alpha step of size ``step`` from road time ``tau`` (copies)."""
+        stepper = self._regular if step == self.h else AlphaSteps(
+            self.system, self._coefficients(step), block=1)
+        qs, vs, accelerations = stepper.advance(state, q, v, a, polynomial, [tau])
+        return qs[1].copy(), vs[1].copy(), accelerations[1].copy()
 
     def _verifying(self, q, v, a, polynomial, tau):
         """``Qbar`` and its rate for every wheel."""
@@ -160,17 +170,33 @@ class EventImplicit(Integrator):
         progress = Progress("event-implicit integrator", last, self.progress)
         while k < last:
             grid_next = (k + 1) * h
-            target, kink_at_target = grid_next, False
-            if kinks and kinks[0] <= grid_next + 1e-9 * h:
-                kink_at_target = True
-                if kinks[0] < grid_next - 1e-9 * h:
-                    target = kinks[0]
-            step = target - t
-            if abs(step - h) <= 1e-9 * h:
-                step = h  # the regular step, whose factorisation is cached
-            q1, v1, a1 = self._step(tracker.state, q, v, a, polynomial, t - origin, step)
-            root = self._first_switch(tracker, (q, v, a), (q1, v1, a1), polynomial,
-                                      t - origin, step) if system.separation else None
+            regular = self._regular_count(k, kinks, last) if t == k * h else 0
+            if regular:
+                # a run of regular steps, taken as one block and scanned for switches
+                q, v, a, switch = self._block(recorder, tracker, q, v, a, polynomial,
+                                              origin, k, min(regular, self._regular.block))
+                if switch is None:
+                    k += min(regular, self._regular.block)
+                    t = k * h
+                    progress.update(k)
+                    continue
+                taken, theta, wheel = switch
+                k += taken
+                t, grid_next = k * h, (k + 1) * h
+                root = theta, wheel
+            else:
+                # one step by itself: to or from a road-slope jump
+                target, kink_at_target = grid_next, False
+                if kinks and kinks[0] <= grid_next + 1e-9 * h:
+                    kink_at_target = True
+                    if kinks[0] < grid_next - 1e-9 * h:
+                        target = kinks[0]
+                step = target - t
+                if abs(step - h) <= 1e-9 * h:
+                    step = h  # the regular step, whose operators are kept
+                q1, v1, a1 = self._step(tracker.state, q, v, a, polynomial, t - origin, step)
+                root = self._first_switch(tracker, (q, v, a), (q1, v1, a1), polynomial,
+                                          t - origin, step) if system.separation else None
             if root is not None:
                 theta, wheel = root
                 if theta > 1e-15:
@@ -197,11 +223,100 @@ class EventImplicit(Integrator):
                 k += 1
                 if k % sub == 0:
                     recorder.append(k // sub, q, v, a, tracker.state)
-                    if k % (256 * sub) == 0:
-                        progress.update(k)
         recorder.flush()
         progress.close()
         return tracker.switches
+
+    def _regular_count(self, k, kinks, last):
+        """Number of regular steps from grid point ``k``: steps of size ``h`` that
+        neither end at nor cross the next road-slope jump (at most ``last - k``)."""
+        limit = last - k
+        if not kinks:
+            return limit
+        h, kink = self.h, kinks[0]
+        count = min(max(int(kink / h) - k - 2, 0), limit)  # all well before the jump
+        while count < limit and kink > (k + count + 1) * h + 1e-9 * h:
+            count += 1
+        return count
+
+    def _block(self, recorder, tracker, q, v, a, polynomial, origin, k, count):
+        """``count`` regular steps from grid point ``k``, recorded up to the first switch.
+
+        Returns ``(q, v, a, switch)``: the state at the last accepted grid point
+        (copies) and ``None`` or ``(steps taken, theta, wheel)`` of the step in
+        which a wheel switches (the first one; ``theta`` s into it).
+        """
+        h = self.h
+        taus = np.arange(k, k + count) * h - origin
+        qs, vs, accelerations = self._regular.advance(tracker.state, q, v, a, polynomial, taus)
+        switch = None
+        if self.system.separation:
+            ends = np.append(taus, (k + count) * h - origin)
+            switch = self._block_switch(tracker, qs, vs, accelerations, polynomial, ends, h)
+        taken = count if switch is None else switch[0]
+        self._record_block(recorder, k, qs, vs, accelerations, taken, tracker.state)
+        return qs[taken].copy(), vs[taken].copy(), accelerations[taken].copy(), switch
+
+    def _record_block(self, recorder, k, qs, vs, accelerations, taken, state):
+        """Record the states after steps ``1 .. taken`` of a block from grid point ``k``
+        that fall on the output grid."""
+        if not taken:
+            return
+        sub = self.substeps
+        if sub == 1:
+            recorder.record(slice(k + 1, k + taken + 1), qs[1:taken + 1], vs[1:taken + 1],
+                            accelerations[1:taken + 1], state)
+            return
+        grid = np.arange(k + 1, k + taken + 1)
+        on_output = grid % sub == 0
+        if on_output.any():
+            rows = 1 + np.flatnonzero(on_output)
+            recorder.record(grid[on_output] // sub, qs[rows], vs[rows], accelerations[rows],
+                            state)
+
+    def _block_switch(self, tracker, qs, vs, accelerations, polynomial, taus, step):
+        """``(j, theta, wheel)`` of the first switch in a block of steps, or None.
+
+        ``qs, vs, accelerations`` (k + 1, n) are the states at the block's step
+        ends and ``taus`` (k + 1,) their road times. Each step is judged by the
+        rule of :meth:`_first_switch` on its end values; the vectorised scan
+        only skips the root search of wheels whose interpolant stays clearly
+        positive (:data:`CLEAR_MARGIN`), where that search finds nothing.
+        """
+        values, rates = self._verifying_block(qs, vs, accelerations, polynomial, taus)
+        sign = tracker.sign
+        f, d = values * sign, rates * sign
+        f0, d0, f1, d1 = f[:-1], d[:-1], f[1:], d[1:]
+        dips = may_dip(f0, d0, f1, d1)
+        candidate = (f1 < 0.0) | dips
+        if not candidate.any():
+            return None
+        if dips.any():
+            a1, a2, a3 = hermite_coefficients(f0, d0, f1, d1, step)
+            _, lowest = hermite_minimum(f0, d0, f1, d1, step)
+            scale = np.abs(f0) + np.abs(a1) + np.abs(a2) + np.abs(a3)
+            candidate &= (f1 < 0.0) | (lowest <= CLEAR_MARGIN * scale)
+        for j in np.flatnonzero(candidate.any(axis=1)):
+            ends = StepEnds(f0[j], d0[j], f1[j], d1[j], step)
+            root = earliest_switch(lambda wheel: interpolated_switch(ends, wheel)
+                                   if candidate[j, wheel] else None)
+            if root is not None:
+                return int(j), root[0], root[1]
+        return None
+
+    def _verifying_block(self, qs, vs, accelerations, polynomial, taus):
+        """``Qbar`` and its rate (k, 2) at the road times ``taus`` (k,) of states (k, n)."""
+        system = self.system
+        g = system.tyre_gradient.T
+        tau = np.asarray(taus)[:, None]
+        height = polynomial[:, 0] + polynomial[:, 1] * tau + 0.5 * polynomial[:, 2] * tau**2
+        rate = polynomial[:, 1] + polynomial[:, 2] * tau
+        deflection_rate = vs @ g + rate
+        values = system.tyre_stiffness * (qs @ g + height) \
+            + system.tyre_damping * deflection_rate
+        rates = system.tyre_stiffness * deflection_rate \
+            + system.tyre_damping * (accelerations @ g + polynomial[:, 2])
+        return values, rates
 
     def _first_switch(self, tracker, start, end, polynomial, tau, step):
         """``(theta, wheel)`` of the first switch within the step, or None.
