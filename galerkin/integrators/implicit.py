@@ -56,6 +56,47 @@ size of its coefficients over the step cannot have a root that
 round-off is ~1e-9 of that size), so the block scan skips its root search."""
 
 
+def first_switch_in_block(values, rates, span, prune=True):
+    """``(j, theta, wheel)`` of the first switch in a block of equal steps, or None.
+
+    Parameters
+    ----------
+    values, rates : ndarray, shape (k + 1, 2)
+        Signed verifying values ``f`` (N) and rates (N/s) at the step ends.
+    span : float
+        Step length, s.
+    prune : bool
+        Skip the root search of wheels that may dip but whose interpolant stays
+        above :data:`CLEAR_MARGIN` times its coefficients (it finds nothing
+        there); False searches every candidate (the same answer, slower).
+
+    Returns
+    -------
+    tuple or None
+        Step index ``j``, instant ``theta`` (s into step ``j``) and wheel of the
+        earliest switch by the rule of ``event-implicit``
+        (:func:`~galerkin.integrators.switching.interpolated_switch`, one step
+        after the other).
+    """
+    f0, d0, f1, d1 = values[:-1], rates[:-1], values[1:], rates[1:]
+    dips = may_dip(f0, d0, f1, d1)
+    candidate = (f1 < 0.0) | dips
+    if not candidate.any():
+        return None
+    if prune and dips.any():
+        a1, a2, a3 = hermite_coefficients(f0, d0, f1, d1, span)
+        _, lowest = hermite_minimum(f0, d0, f1, d1, span)
+        scale = np.abs(f0) + np.abs(a1) + np.abs(a2) + np.abs(a3)
+        candidate &= (f1 < 0.0) | (lowest <= CLEAR_MARGIN * scale)
+    for j in np.flatnonzero(candidate.any(axis=1)):
+        ends = StepEnds(f0[j], d0[j], f1[j], d1[j], span)
+        root = earliest_switch(lambda wheel: interpolated_switch(ends, wheel)
+                               if candidate[j, wheel] else None)
+        if root is not None:
+            return int(j), root[0], root[1]
+    return None
+
+
 class EventImplicit(Integrator):
     """Generalized-alpha with located events; see the module docstring.
 
@@ -278,31 +319,11 @@ class EventImplicit(Integrator):
         """``(j, theta, wheel)`` of the first switch in a block of steps, or None.
 
         ``qs, vs, accelerations`` (k + 1, n) are the states at the block's step
-        ends and ``taus`` (k + 1,) their road times. Each step is judged by the
-        rule of :meth:`_first_switch` on its end values; the vectorised scan
-        only skips the root search of wheels whose interpolant stays clearly
-        positive (:data:`CLEAR_MARGIN`), where that search finds nothing.
+        ends and ``taus`` (k + 1,) their road times (:func:`first_switch_in_block`).
         """
         values, rates = self._verifying_block(qs, vs, accelerations, polynomial, taus)
         sign = tracker.sign
-        f, d = values * sign, rates * sign
-        f0, d0, f1, d1 = f[:-1], d[:-1], f[1:], d[1:]
-        dips = may_dip(f0, d0, f1, d1)
-        candidate = (f1 < 0.0) | dips
-        if not candidate.any():
-            return None
-        if dips.any():
-            a1, a2, a3 = hermite_coefficients(f0, d0, f1, d1, step)
-            _, lowest = hermite_minimum(f0, d0, f1, d1, step)
-            scale = np.abs(f0) + np.abs(a1) + np.abs(a2) + np.abs(a3)
-            candidate &= (f1 < 0.0) | (lowest <= CLEAR_MARGIN * scale)
-        for j in np.flatnonzero(candidate.any(axis=1)):
-            ends = StepEnds(f0[j], d0[j], f1[j], d1[j], step)
-            root = earliest_switch(lambda wheel: interpolated_switch(ends, wheel)
-                                   if candidate[j, wheel] else None)
-            if root is not None:
-                return int(j), root[0], root[1]
-        return None
+        return first_switch_in_block(values * sign, rates * sign, step)
 
     def _verifying_block(self, qs, vs, accelerations, polynomial, taus):
         """``Qbar`` and its rate (k, 2) at the road times ``taus`` (k,) of states (k, n)."""
