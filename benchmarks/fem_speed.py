@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import numpy as np  # noqa: E402
 
 from galerkin import paper_scenario, simulate  # noqa: E402
-from galerkin.integrators.implicit_kernel import AlphaSteps, accumulate_product  # noqa: E402
+from galerkin.integrators.implicit_kernel import accumulate_product  # noqa: E402
 from galerkin.output import write_json  # noqa: E402
 from galerkin.road_models import build_road  # noqa: E402
 from galerkin.system import CoupledSystem  # noqa: E402
@@ -54,7 +54,8 @@ def compiled_floor(scenario, elements, steps=2000):
     """Seconds per step of the kernel's five compiled calls alone, and of the whole loop.
 
     The calls are made on the regular stepper of the run, with its own
-    operands, ``steps`` times in a bare loop (no views, no bookkeeping).
+    operands, ``steps`` times in a bare loop (no views, no bookkeeping); best
+    of three repetitions each.
     """
     system = CoupledSystem(scenario, build_road(scenario, "fem", elements=elements))
     integrator = EventImplicit(system, static_state(system))
@@ -76,20 +77,25 @@ def compiled_floor(scenario, elements, steps=2000):
     }
     seconds = {}
     for name, call in calls.items():
-        y[:] = system.gravity_force  # keep the solve's operand finite
-        started = time.perf_counter()
-        for _ in range(steps):
-            call()
-        seconds[name] = (time.perf_counter() - started) / steps
+        best = np.inf
+        for _ in range(3):  # best of three: the machine is shared
+            y[:] = system.gravity_force  # keep the solve's operand finite
+            started = time.perf_counter()
+            for _ in range(steps):
+                call()
+            best = min(best, (time.perf_counter() - started) / steps)
+        seconds[name] = best
     q, v, a = (np.array(integrator.initial.coordinates), np.zeros(system.size),
                np.zeros(system.size))
     polynomial = scenario.profile.polynomial(0.0)
     taus = np.arange(stepper.block) * stepper.coefficients.step
     blocks = max(1, steps // stepper.block)
-    started = time.perf_counter()
-    for _ in range(blocks):
-        stepper.advance((1, 1), q, v, a, polynomial, taus)
-    loop = (time.perf_counter() - started) / (blocks * stepper.block)
+    loop = np.inf
+    for _ in range(3):
+        started = time.perf_counter()
+        for _ in range(blocks):
+            stepper.advance((1, 1), q, v, a, polynomial, taus)
+        loop = min(loop, (time.perf_counter() - started) / (blocks * stepper.block))
     return seconds, loop, system.size
 
 
