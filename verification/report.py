@@ -32,6 +32,7 @@ STUDIES = {
     "spatial": "verification.study_spatial:spatial_study",
     "temporal": "verification.study_temporal:temporal_study",
     "cross_model": "verification.study_cross_model:cross_model_study",
+    "gap": "verification.study_gap:gap_study",
     "stability": "verification.study_stability:stability_study",
     "speed": "verification.study_speed:speed_study",
 }
