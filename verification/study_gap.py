@@ -47,7 +47,7 @@ from galerkin.scenario import paper_scenario
 from galerkin.threads import single_threaded_blas
 from fem_reference.road_model_fem import fem_road
 
-from .convergence import fitted_order, richardson_extrapolate
+from .convergence import fitted_order, observed_order_pairwise, richardson_extrapolate
 from .runs import Run, Runner
 from .study import Check, Figure, Section, Table, merge_sections
 
@@ -303,6 +303,9 @@ class FemConvergence:
         generalized-alpha at ``dt / substeps``, s (where both were run).
     extrapolated : ndarray, shape (3,)
         Richardson extrapolate (order 2) of the two finest steps, finest mesh, s.
+    mesh_same_integrator : dict
+        ``elements -> FE minus Galerkin (finest N)``, both under generalized-alpha
+        at the finest step, s.
     """
 
     value: np.ndarray
@@ -311,6 +314,7 @@ class FemConvergence:
     band: np.ndarray
     same_integrator: dict
     extrapolated: np.ndarray
+    mesh_same_integrator: dict
 
 
 def _fem_convergence(measured):
@@ -324,8 +328,11 @@ def _fem_convergence(measured):
     coarse = measured.fem_time[substeps[-2]].located
     extrapolated = np.array([richardson_extrapolate(f, c, ratio, 2.0)
                              for f, c in zip(finest, coarse)])
+    alpha = measured.alpha[substeps[-1]].located
+    mesh_same = {e: inst.located - alpha for e, inst in measured.fem_mesh.items()}
     return FemConvergence(finest, time_change, mesh_change,
-                          np.abs(time_change) + np.abs(mesh_change), same, extrapolated)
+                          np.abs(time_change) + np.abs(mesh_change), same, extrapolated,
+                          mesh_same)
 
 
 @dataclass(frozen=True)
@@ -467,7 +474,7 @@ def _time_section(levels, measured, time_errors, scenario):
     return Section(text=text, tables=(table,), checks=checks)
 
 
-def _fem_section(levels, measured, fem):
+def _fem_section(levels, measured, fem, element_sizes):
     rows = (_rows(measured.fem_time, f"FEM E={levels.fem_elements[-1]}", "substeps")
             + _rows(measured.fem_mesh, f"FEM s={levels.fem_substeps[-1]}", "elements"))
     table = Table("gap_fem", "FE road (patch-mean, rho_inf 0.9): switch instants under "
@@ -480,6 +487,21 @@ def _fem_section(levels, measured, fem):
                        f"(N = {levels.galerkin[-1]}), both under generalized-alpha at dt/s",
                        ["substeps", "d_t1_s", "d_t2_s", "d_t3_s"], same_rows)
     same = max(float(np.abs(d).max()) for d in fem.same_integrator.values())
+    meshes = sorted(fem.mesh_same_integrator)
+    sizes = [element_sizes[e] for e in meshes]
+    worst = [float(np.abs(fem.mesh_same_integrator[e]).max()) for e in meshes]
+    orders = [None, *observed_order_pairwise(sizes, worst).tolist()]
+    mesh_table = Table(
+        "gap_mesh_same_integrator",
+        f"FE road minus Galerkin road (N = {levels.galerkin[-1]}), both under generalized-"
+        f"alpha at dt/{levels.fem_substeps[-1]}, against the mesh",
+        ["elements", "largest_element_m", "d_t1_s", "d_t2_s", "d_t3_s", "largest_abs_s",
+         "observed_order"],
+        [[e, h, *fem.mesh_same_integrator[e], w, o]
+         for e, h, w, o in zip(meshes, sizes, worst, orders)],
+        note="Observed order of the largest difference between successive meshes, in the "
+             "largest element length (cubic Hermite elements: 4 for smooth solutions; the "
+             "mesh rule's meshes are not self-similar).")
     text = (
         f"**The FE road in time and mesh.** The last time refinement (finest mesh) moves the "
         f"instants by up to {np.abs(fem.time_change).max():.2g} s, the last mesh refinement "
@@ -487,7 +509,7 @@ def _fem_section(levels, measured, fem):
         "Under the same integrator and step the FE and Galerkin roads agree to "
         f"{same:.2g} s at every step tried (table gap_same_integrator)"
         + (": the spatial discretisations agree at the target level; what is left is time."
-           if same <= 2 * TARGET else "."))
+           if same <= TARGET else "."))
     checks = (
         Check("same integrator and step: FE finest mesh minus Galerkin finest N, largest "
               "instant difference over the steps tried", same, 0.0,
@@ -500,7 +522,10 @@ def _fem_section(levels, measured, fem):
                                                    *measured.fem_mesh.values())})), 1.0, 1.0,
               "patterns", "As the Galerkin road."),
     )
-    return Section(text=text, tables=(table, same_table), checks=checks)
+    text += (f" At the finest step the difference falls with the mesh from {worst[0]:.2g} s "
+             f"(E = {meshes[0]}) to {worst[-1]:.2g} s (E = {meshes[-1]}); table "
+             "gap_mesh_same_integrator.")
+    return Section(text=text, tables=(table, same_table, mesh_table), checks=checks)
 
 
 def _agreement_section(levels, measured, galerkin, fem, time_errors):
@@ -582,16 +607,20 @@ def _floor_section(levels, measured, galerkin, time_errors, modes):
         "falls at second order only once these are resolved, and until then erratically "
         f"(fitted order {order:.2g} over dt/{levels.alpha_substeps[0]}-"
         f"dt/{levels.alpha_substeps[-1]}). Reaching {TARGET:g} s at that order needs a step "
-        f"of ~{needed:.2g} s, ~{fem_cost:.3g} s of CPU for the finest FE mesh - beyond this "
-        "study's budget; Richardson extrapolation does not help before the asymptotic range "
+        f"of ~{needed:.2g} s, ~{fem_cost:.3g} s of CPU for one run on the finest FE mesh - "
+        "beyond this study's budget; Richardson extrapolation does not help before the asymptotic range "
         f"(it misses by {np.abs(time_errors.extrapolated_error).max():.2g} s on the Galerkin "
         "road). (2) The paper's centre reading: the tyre reads the point deflection, whose "
-        "modal weights do not fall with n, so the modal series converges slowly and not "
-        f"monotonically - the last refinement in N moves the instants by {centre_change:.2g} "
-        f"s against {np.abs(galerkin.last_change).max():.2g} s with the patch-mean reading, "
-        "so a centre-reading reference at 1e-6 s needs N well beyond the cut-off, where the "
-        "exact propagation's cost grows steeply (the substeps follow the largest "
-        "eigenvalue).")
+        "modal weights do not fall with n, so beyond the cut-off its modal series converges "
+        "more slowly than the patch-mean reading's, whose weights fall with the load's sinc"
+        + (f" - the last refinement in N (to N = {levels.galerkin[-1]}) moves the instants by "
+           f"{centre_change:.2g} s against {np.abs(galerkin.last_change).max():.2g} s with "
+           "the patch-mean reading, so a centre-reading reference at 1e-6 s needs N well "
+           "beyond the cut-off, where the exact propagation's cost grows steeply (its "
+           "substeps follow the largest eigenvalue)."
+           if levels.galerkin[-1] > modes.cutoff else
+           f" (this version's finest N = {levels.galerkin[-1]} is below the cut-off; the "
+           "full study compares the two readings beyond it)."))
     return Section(text=text, data={"step_needed_for_target_s": float(needed),
                                     "fem_cpu_needed_s": float(fem_cost)})
 
@@ -682,7 +711,9 @@ def _study(quick):
         _setup_section(levels, scenario),
         _galerkin_section(levels, measured, galerkin, modes),
         _time_section(levels, measured, time_errors, scenario),
-        _fem_section(levels, measured, fem),
+        _fem_section(levels, measured, fem,
+                     {e: fem_road(scenario, e).description["largest_element"]
+                      for e in levels.fem_elements}),
         _agreement_section(levels, measured, galerkin, fem, time_errors),
         _floor_section(levels, measured, galerkin, time_errors, modes),
         _landing_check(measured),
