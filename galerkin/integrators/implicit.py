@@ -31,8 +31,9 @@ wheels whose interpolant stays clearly above zero (:data:`CLEAR_MARGIN`), so
 it flags the same steps as checking each step by itself. Against the
 former step-by-step sparse LU solves the outputs differ by round-off: the
 switch instants by at most 2e-13 s (3e-12 s in the chattering rho_inf = 1
-case), the vehicle histories by 1e-11 relative - as much as regrouping one
-sum of the former code changes it (``tests/test_implicit_kernel.py``).
+case), the vehicle histories and verifying values by at most 1e-11 relative
+(8e-11) - as much as regrouping one sum of the former code changes it
+(``tests/test_implicit_kernel.py``).
 """
 
 from __future__ import annotations
