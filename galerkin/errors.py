@@ -49,3 +49,75 @@ class ChatteringError(RuntimeError):
             "resolve the contact state here (Qbar = 0 with no direction to leave "
             "it, or a defect of the integrator: please report the scenario)"
         )
+
+
+class NonFiniteResultError(ParameterError):
+    """A computed result would hold a non-finite number (nan or inf).
+
+    Raised by :func:`galerkin.simulate` and the command line instead of
+    returning such a result. Subclass of :class:`ParameterError`: the named
+    input (``name``, ``value``) is the scenario or solver input that made it
+    so - the one furthest from the paper's example among those the
+    quantity depends on.
+
+    Attributes
+    ----------
+    quantity : str
+        What became non-finite, e.g. ``"body acceleration at t = 0.86 s"``.
+    """
+
+    def __init__(self, name, value, quantity, detail=""):
+        self.quantity = quantity
+        super().__init__(name, value, f"a value for which the {quantity} is finite"
+                         + (f" ({detail})" if detail else ""))
+
+
+class UnresolvedTimeStepError(ParameterError):
+    """A fixed-step integrator's step does not resolve what the contact sees.
+
+    Raised by :func:`galerkin.simulate` before integrating (see
+    :mod:`galerkin.resolution`); ``name`` is ``"run.time_step"`` and the
+    message suggests a step.
+
+    Attributes
+    ----------
+    suggested_time_step : float
+        A step that the guard accepts, s.
+    decision : dict
+        The guard's decision record.
+    """
+
+    def __init__(self, value, allowed, suggested_time_step, decision):
+        self.suggested_time_step = suggested_time_step
+        self.decision = decision
+        super().__init__("run.time_step", value, allowed)
+
+
+class UnresolvedTimeStepWarning(RuntimeWarning):
+    """A fixed-step run goes ahead with a step the resolution guard doubts."""
+
+
+class OutputLocationError(ParameterError):
+    """An output directory cannot take an output set: not a directory,
+    not writable, empty path, or it holds something the set must not replace.
+
+    ``name`` is the option (``"--out"``) or argument (``"directory"``) that
+    named it, checked before any run starts.
+    """
+
+
+class OutputLockedError(OutputLocationError):
+    """Another process is writing an output set into the same directory."""
+
+
+class TerminationRequested(KeyboardInterrupt):
+    """SIGTERM arrived; raised so that temporary files are removed on the way out.
+
+    Attributes
+    ----------
+    signal_number : int
+    """
+
+    def __init__(self, signal_number):
+        self.signal_number = signal_number
+        super().__init__(f"terminated by signal {signal_number}")

@@ -58,6 +58,21 @@ class Record:
                 positive=rule == "positive", nonnegative=rule == "nonnegative")
             object.__setattr__(self, name, value)
 
+    def distance_from_default(self, name):
+        """Orders of magnitude between field ``name`` and its default, ``|log10(value / default)|``.
+
+        0 for a zero value or default (nothing to compare), inf for a
+        non-finite value. Used to name the input to blame when two inputs
+        together break a rule (the one changed by orders of magnitude).
+        """
+        value = float(getattr(self, name))
+        default = next((f.default for f in fields(self) if f.name == name), None)
+        if not math.isfinite(value):
+            return math.inf
+        if not isinstance(default, (int, float)) or default == 0 or value == 0:
+            return 0.0
+        return abs(math.log10(abs(value) / abs(default)))
+
     def replace(self, **changes):
         """Return a copy with ``changes`` applied (validated again)."""
         return dataclasses.replace(self, **changes)

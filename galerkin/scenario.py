@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 from .errors import ParameterError
 from .records import Record
+from .validation import check_implied_scales
 from .road_profile import FlatRoad, ParabolicBumps, RoadProfile
 
 PRESSURE_DISTRIBUTIONS = {
@@ -101,7 +102,8 @@ class Vehicle(Record):
 
     def __post_init__(self):
         super().__post_init__()
-        if self.pressure_distribution not in PRESSURE_DISTRIBUTIONS:
+        if not isinstance(self.pressure_distribution, str) \
+                or self.pressure_distribution not in PRESSURE_DISTRIBUTIONS:
             raise ParameterError(
                 "vehicle.pressure_distribution", self.pressure_distribution,
                 "one of " + ", ".join(PRESSURE_DISTRIBUTIONS))
@@ -174,6 +176,10 @@ class RoadBeam(Record):
         return self.density * self.height
 
 
+MAX_SAMPLES = 1e8
+"""Most output samples a run may have."""
+
+
 @dataclass(frozen=True)
 class RunControls(Record):
     """Time span, step and physical constants of a run.
@@ -203,11 +209,18 @@ class RunControls(Record):
         if self.time_step > self.duration:
             raise ParameterError("run.time_step", self.time_step,
                                  f"at most run.duration = {self.duration:g} s")
-        if self.duration / self.time_step > 1e8:
+        if self.duration / self.time_step > MAX_SAMPLES:
+            # blame the one of the two further from its default (by orders of
+            # magnitude): duration = 1e308 is the absurd value, not dt = 1e-4
+            if self.distance_from_default("duration") >= self.distance_from_default("time_step"):
+                raise ParameterError(
+                    "run.duration", self.duration,
+                    f"at most {MAX_SAMPLES:g} * run.time_step = {MAX_SAMPLES * self.time_step:g} s "
+                    f"(more than {MAX_SAMPLES:g} output samples)")
             raise ParameterError(
                 "run.time_step", self.time_step,
-                f"at least run.duration / 1e8 = {self.duration / 1e8:g} s "
-                "(more than 1e8 output samples)")
+                f"at least run.duration / {MAX_SAMPLES:g} = {self.duration / MAX_SAMPLES:g} s "
+                f"(more than {MAX_SAMPLES:g} output samples)")
 
     @property
     def sample_count(self):
@@ -216,6 +229,36 @@ class RunControls(Record):
 
 
 SECTIONS = ("vehicle", "road_beam", "profile", "run")
+
+
+def patch_placement_error(vehicle, beam, blame_beam=False):
+    """The ParameterError for wheel patches that do not lie inside the beam, or None.
+
+    The patch of each wheel spans ``L/2 +- b +- b_L/2``; it must lie inside
+    ``[0, L]``. The error names the vehicle's parameter with the bound the
+    beam implies - ``vehicle.wheel_width`` for a patch wider than the beam,
+    else ``vehicle.wheel_half_track`` - or, with ``blame_beam`` (the beam
+    length is what changed), ``road_beam.length`` with the bound the wheels
+    imply.
+    """
+    half = vehicle.wheel_half_track + 0.5 * vehicle.wheel_width
+    if half < 0.5 * beam.length:
+        return None
+    if blame_beam:
+        return ParameterError(
+            "road_beam.length", beam.length,
+            f"greater than 2 * (wheel_half_track + wheel_width / 2) = {2 * half:g} m "
+            "(the wheel patches must lie inside the beam)")
+    if not vehicle.wheel_width < beam.length:
+        return ParameterError(
+            "vehicle.wheel_width", vehicle.wheel_width,
+            f"less than road_beam.length = {beam.length:g} m (the contact patch must lie "
+            "inside the beam)")
+    bound = 0.5 * beam.length - 0.5 * vehicle.wheel_width
+    return ParameterError(
+        "vehicle.wheel_half_track", vehicle.wheel_half_track,
+        f"less than road_beam.length / 2 - wheel_width / 2 = {bound:g} m (the wheel "
+        "patches must lie inside the beam)")
 
 
 @dataclass(frozen=True)
@@ -244,13 +287,10 @@ class Scenario:
             if not isinstance(getattr(self, section), kind):
                 raise ParameterError(section, getattr(self, section),
                                      f"a {kind.__name__} instance")
-        beam, vehicle = self.road_beam, self.vehicle
-        half = vehicle.wheel_half_track + 0.5 * vehicle.wheel_width
-        if not half < 0.5 * beam.length:
-            raise ParameterError(
-                "road_beam.length", beam.length,
-                f"greater than 2 * (wheel_half_track + wheel_width / 2) = "
-                f"{2 * half:g} m (the wheel patches must lie inside the beam)")
+        error = patch_placement_error(self.vehicle, self.road_beam)
+        if error is not None:
+            raise error
+        check_implied_scales(self)
 
     @property
     def wheel_positions(self):
@@ -290,6 +330,11 @@ class Scenario:
                     updated[section] = record.replace(**values)
                 except ParameterError as error:
                     raise error from None
+        # a beam shortened under the wheels: the beam's length is what changed
+        if "length" in sections["road_beam"] and not sections["vehicle"]:
+            error = patch_placement_error(self.vehicle, updated["road_beam"], blame_beam=True)
+            if error is not None:
+                raise error
         return dataclasses.replace(self, name=label, **updated)
 
     def _resolve(self, key):

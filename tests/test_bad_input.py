@@ -146,19 +146,41 @@ def test_overlapping_patches():
 
 def test_patches_outside_the_beam(scenario):
     """The outer patch edge L/2 + b + b_L/2 must be inside the beam:
-    L > 2 (b + b_L/2) = 2 (0.9 + 0.125) = 2.05 m for the paper's vehicle."""
+    L > 2 (b + b_L/2) = 2 (0.9 + 0.125) = 2.05 m for the paper's vehicle.
+    A shortened beam is blamed on road_beam.length."""
     error = raises("road_beam.length", 2.0, scenario.replace, **{"road_beam.length": 2.0})
     assert "2.05" in error.allowed
     raises("road_beam.length", 2.05, scenario.replace, **{"road_beam.length": 2.05})
     assert scenario.replace(**{"road_beam.length": 2.06}).road_beam.length == 2.06
-    # wheels moved out on a 15 m beam: b + b_L/2 = 7.4 + 0.125 > 7.5. The
-    # relation is reported on the beam length; the message names the
-    # wheel parameters and the bound they imply (15.05 m).
-    error = raises("road_beam.length", 15.0, scenario.replace,
+
+
+def test_wheel_outside_the_beam_blames_the_wheel(scenario):
+    """Issue 11, section 8: wheels moved out on the 15 m beam blame the wheel,
+    with the bound the beam implies: b < L/2 - b_L/2 = 7.5 - 0.125 = 7.375 m."""
+    error = raises("vehicle.wheel_half_track", 7.4, scenario.replace,
                    **{"vehicle.wheel_half_track": 7.4})
-    assert "wheel_half_track" in error.allowed and "15.05" in error.allowed
-    raises("road_beam.length", 15.0, Scenario, vehicle=Vehicle(wheel_half_track=7.0,
-                                                              wheel_width=1.1))
+    assert "7.375 m" in error.allowed
+    raises("vehicle.wheel_half_track", 7.5, scenario.replace, wheel_half_track=7.5)
+    raises("vehicle.wheel_half_track", 7.0, Scenario,
+           vehicle=Vehicle(wheel_half_track=7.0, wheel_width=1.1))
+    assert scenario.replace(wheel_half_track=7.37).vehicle.wheel_half_track == 7.37
+    # changing both: the vehicle is blamed, its bound from the new beam
+    error = raises("vehicle.wheel_half_track", 4.0, scenario.replace,
+                   wheel_half_track=4.0, **{"road_beam.length": 8.0})
+    assert "3.875 m" in error.allowed
+
+
+def test_patch_wider_than_the_beam_blames_the_width(scenario):
+    """A patch wider than the beam (b_L >= L) names vehicle.wheel_width and L."""
+    error = raises("vehicle.wheel_width", 16.0, scenario.replace,
+                   wheel_half_track=10.0, wheel_width=16.0)
+    assert "road_beam.length = 15 m" in error.allowed
+
+
+def test_cli_wheel_outside_the_beam(capsys):
+    status, out, err = run_cli(capsys, "--set", "wheel_half_track=7.4")
+    assert status == 2 and out == ""
+    assert "vehicle.wheel_half_track = 7.4 is not allowed: less than" in err
 
 
 def test_run_controls():
@@ -171,8 +193,13 @@ def test_run_controls():
     assert "run.duration" in error.allowed
     raises("run.time_step", 2.0, RunControls, duration=1.0, time_step=2.0)
     assert RunControls(duration=1.0, time_step=1.0).sample_count == 2  # dt = t_max is fine
-    # absurd sample counts are refused rather than allocated
+    # absurd sample counts are refused rather than allocated; the input blamed
+    # is the one further from its default (issue 11, section 8)
     raises("run.time_step", 1e-12, RunControls, duration=5.0, time_step=1e-12)
+    error = raises("run.duration", 1e308, RunControls, duration=1e308)
+    assert "1e+08 * run.time_step = 10000 s" in error.allowed
+    raises("run.duration", 2e4, RunControls, duration=2e4)       # 2e8 samples at 1e-4 s
+    raises("run.time_step", 4e-8, RunControls, time_step=4e-8)  # 1.25e8 samples in 5 s
 
 
 def test_scenario_sections_must_be_records():
