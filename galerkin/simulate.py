@@ -1,26 +1,34 @@
 """The front end: :func:`simulate` runs one scenario and returns its result.
 
-Before integrating, :func:`simulate` checks that the discretisation is
-stable in every contact state the run can reach (:mod:`galerkin.stability`):
-an unstable one raises :class:`UnstableDiscretisationError` unless
-``allow_unstable=True``.
+Before integrating, :func:`simulate` checks what the inputs imply
+(:mod:`galerkin.validation`), that the discretisation is stable in every
+contact state the run can reach (:mod:`galerkin.stability`: an unstable one
+raises :class:`UnstableDiscretisationError` unless ``allow_unstable=True``)
+and that a fixed step resolves the contact's time scales
+(:mod:`galerkin.resolution`). After integrating it checks that every history
+is finite: no result with nan or inf is returned.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import inspect
+import os
+import warnings
 
-from .errors import ParameterError
+from .errors import ParameterError, UnresolvedTimeStepWarning
 from .integrators import METHODS, Recorder, separation_intervals
+from .integrators.common import AUTO_FULL_HISTORY_SIZE
+from .resolution import after_run, refusal, resolution_decision
 from .result import SimulationResult
-from .road_models import build_road, road_option_names
+from .road_models import TYRE_READINGS, build_road, road_option_names
 from .scenario import Scenario, paper_scenario
 from .stability import (UnstableDiscretisationError, UnstableDiscretisationWarning,
                         check_discretisation)
 from .static import static_state
 from .system import CoupledSystem
 from .threads import single_threaded_blas
+from .validation import check_finite_arrays, check_guard_precision, flag, name_value, plain_value
 
 
 def split_options(road, options):
@@ -46,7 +54,7 @@ def integrator_option_names(integrator):
 
 def simulate(scenario=None, *, road="galerkin", integrator="event", separation=True,
              full_history=None, progress=False, tyre_reading="centre",
-             check_stability=True, allow_unstable=False, **options):
+             check_stability=True, allow_unstable=False, allow_unresolved=False, **options):
     """Simulate the half-car on the road from its static state.
 
     In the spirit of :func:`scipy.integrate.solve_ivp`: one call, a scenario
@@ -83,6 +91,13 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
     allow_unstable : bool
         Integrate an unstable discretisation anyway (for study), with an
         :class:`~galerkin.stability.UnstableDiscretisationWarning`.
+    allow_unresolved : bool
+        Run a fixed-step integrator (``"paper"``, or ``"event-implicit"`` with
+        the user's ``substeps``) even when the resolution guard
+        (:mod:`galerkin.resolution`) refuses its step, with an
+        :class:`~galerkin.errors.UnresolvedTimeStepWarning`. Without it the
+        run is refused with :class:`~galerkin.errors.UnresolvedTimeStepError`.
+        ``event-implicit`` without ``substeps`` chooses them itself.
     **options
         The road model's options - for ``"galerkin"`` ``modes`` (``N``,
         default 5) and ``basis`` (``"odd"``, the paper's, or ``"full"``, the
@@ -94,10 +109,18 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
     Returns
     -------
     SimulationResult
-        ``integrator["stability_check"]`` records the check.
+        ``integrator["stability_check"]`` records the stability check,
+        ``integrator["resolution"]`` the resolution guard's decision
+        (``decision``, ``reason``, ``suggested_time_step_s``, ...).
 
     Raises
     ------
+    ParameterError
+        Bad input, also where only what the inputs imply is out of reach
+        (:mod:`galerkin.validation`); its subclasses
+        :class:`~galerkin.errors.UnresolvedTimeStepError` (the step of a
+        fixed-step integrator) and :class:`~galerkin.errors.NonFiniteResultError`
+        (a result would hold nan or inf; never returned) name the input.
     UnstableDiscretisationError
         Some reachable contact state has an eigenvalue with a positive real
         part (and ``allow_unstable`` is False); the message names the state,
@@ -106,13 +129,17 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
     scenario = paper_scenario() if scenario is None else scenario
     if not isinstance(scenario, Scenario):
         raise ParameterError("scenario", scenario, "a galerkin.scenario.Scenario")
-    if not isinstance(separation, bool):
-        raise ParameterError("separation", separation, "True or False")
-    if integrator not in METHODS:
-        raise ParameterError("integrator", integrator, "one of " + ", ".join(METHODS))
-    for name, flag in (("check_stability", check_stability), ("allow_unstable", allow_unstable)):
-        if not isinstance(flag, bool):
-            raise ParameterError(name, flag, "True or False")
+    separation = flag("separation", separation)
+    check_stability = flag("check_stability", check_stability)
+    allow_unstable = flag("allow_unstable", allow_unstable)
+    allow_unresolved = flag("allow_unresolved", allow_unresolved)
+    progress = flag("progress", progress)
+    full_history = flag("full_history", full_history, allow_none=True)
+    integrator = name_value("integrator", integrator, tuple(METHODS))
+    tyre_reading = name_value("tyre_reading", tyre_reading, TYRE_READINGS)
+    # numpy scalars become Python scalars: the road models and integrators
+    # check their options' types strictly
+    options = {name: plain_value(value) for name, value in options.items()}
     road_options, integrator_options = split_options(road, options)
     road_model = build_road(scenario, road, **road_options)
     road_model = dataclasses.replace(
@@ -121,6 +148,7 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
                            tyre_reading=tyre_reading)
     check = {"checked": False}
     if check_stability:
+        check_guard_precision(system)
         report = check_discretisation(system, allow_unstable=allow_unstable)
         worst = report.worst
         check = {"checked": True, "stable": report.stable,
@@ -128,7 +156,11 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
                  "worst_frequency_rad_s": worst.frequency,
                  "states": [list(entry.state) for entry in report.states],
                  "allowed_unstable": bool(allow_unstable and not report.stable)}
+        check_finite_arrays(scenario, {"largest real part of the eigenvalues":
+                                       [worst.max_real_part, worst.frequency]})
     initial = static_state(system)
+    check_finite_arrays(scenario, {"static state": initial.coordinates,
+                                   "static tyre forces": initial.tyre_forces})
     chosen = "event-implicit" if integrator == "event" and system.sparse else integrator
     allowed = integrator_option_names(METHODS[chosen])
     for name in sorted(integrator_options):
@@ -138,23 +170,96 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
                 f"an option of the {chosen!r} integrator ({', '.join(allowed) or 'none'})"
                 + (f" or of road model {road!r} ({', '.join(sorted(road_option_names(road)))})"
                    if isinstance(road, str) else ""))
-    stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
+    check_history_memory(system, full_history)
+    if chosen == "event-implicit" and "substeps" not in integrator_options:
+        decision = resolution_decision(system, chosen)
+        integrator_options["substeps"] = decision["substeps"]
+        stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
+    else:
+        stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
+        decision = resolution_decision(system, chosen, getattr(stepper, "substeps", None)
+                                       if chosen == "event-implicit" else None)
+    decision = _apply_resolution(decision, chosen, scenario, allow_unresolved)
     recorder = Recorder(system, full_history=full_history)
     # The integrators work with many small products; multithreaded BLAS only
     # adds overhead there (and slows them badly on a loaded machine).
     with single_threaded_blas():
         switches = stepper.run(recorder)
+    check_finite_arrays(
+        scenario, {"coordinates": recorder.coordinates, "velocities": recorder.velocities,
+                   "accelerations": recorder.accelerations,
+                   "verifying values": recorder.verifying,
+                   "road deflection": recorder.road_deflection,
+                   "tyre deflection": recorder.tyre_deflection,
+                   "switch instants": [switch.time for switch in switches]},
+        times=recorder.times)
+    intervals = separation_intervals(switches, (1, 1), float(recorder.times[-1]))
+    updated = after_run(decision, chosen, intervals)
+    if updated["decision"] != decision["decision"]:
+        warnings.warn(f"resolution guard: {updated['reason']}", UnresolvedTimeStepWarning,
+                      stacklevel=2)
     return SimulationResult(
         scenario=scenario, road=road_model, separation=system.separation,
-        integrator=dict(stepper.settings(), requested=integrator, stability_check=check),
+        integrator=dict(stepper.settings(), requested=integrator, stability_check=check,
+                        resolution=updated),
         static=initial, times=recorder.times,
         coordinates=recorder.coordinates, velocities=recorder.velocities,
         accelerations=recorder.accelerations, verifying_values=recorder.verifying,
         contact_states=recorder.state, road_deflection=recorder.road_deflection,
         tyre_deflection=recorder.tyre_deflection, switches=switches,
-        separation_intervals=separation_intervals(switches, (1, 1), float(recorder.times[-1])),
+        separation_intervals=intervals,
     )
 
 
-__all__ = ["simulate", "split_options", "integrator_option_names",
+def _apply_resolution(decision, integrator, scenario, allow_unresolved):
+    """Raise, warn or pass on the resolution guard's ``decision``; return the record to keep."""
+    if decision["decision"] == "refuse":
+        if not allow_unresolved:
+            raise refusal(decision, integrator, scenario.run.time_step)
+        decision = dict(decision, allowed_unresolved=True)
+    if decision["decision"] != "ok":
+        warnings.warn(f"resolution guard ({decision['decision']}): {decision['reason']}",
+                      UnresolvedTimeStepWarning, stacklevel=3)
+    return decision
+
+
+HISTORY_MEMORY_FRACTION = 0.5
+"""Largest share of the physical memory the output histories may take."""
+
+
+def history_bytes(system, full_history):
+    """Bytes the output histories of a run take (the recorder's arrays and road samples)."""
+    samples = system.scenario.run.sample_count
+    if full_history is None:
+        full_history = system.size <= AUTO_FULL_HISTORY_SIZE
+    stored = system.size if full_history else 4
+    # q, q', q'' (stored each), Qbar, w, dz (2 each), road samples (6, twice), state (int8)
+    return samples * (8 * (3 * stored + 6 + 12) + 2)
+
+
+def _physical_memory():
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        return 8 * 2**30
+
+
+def check_history_memory(system, full_history):
+    """Raise ParameterError if the histories would not fit in memory (checked before the run)."""
+    needed = history_bytes(system, full_history)
+    limit = HISTORY_MEMORY_FRACTION * _physical_memory()
+    if needed > limit:
+        run = system.scenario.run
+        name = "run.duration" if run.distance_from_default("duration") >= \
+            run.distance_from_default("time_step") else "run.time_step"
+        value = getattr(run, name.split(".")[1])
+        raise ParameterError(
+            name, value,
+            f"a value for which the output histories fit in memory: {run.sample_count} samples "
+            f"of {system.size} coordinates need {needed / 2**30:.3g} GiB, more than "
+            f"{HISTORY_MEMORY_FRACTION:g} of this machine's {_physical_memory() / 2**30:.3g} GiB"
+            " (use a longer run.time_step, a shorter run.duration or full_history=False)")
+
+
+__all__ = ["simulate", "split_options", "integrator_option_names", "check_history_memory",
            "UnstableDiscretisationError", "UnstableDiscretisationWarning"]
