@@ -1,7 +1,15 @@
-"""The result of one simulation: histories on the output grid, events, summary."""
+"""The result of one simulation: histories on the output grid, events, summary.
+
+A :class:`SimulationResult` is immutable throughout: its arrays are read-only
+(``result.times[0] = 1`` raises ValueError), its lists are :class:`FrozenList`
+and its dicts :class:`FrozenDict`, so a derived value such as
+``contact_loss_time`` can never follow a mutation of the data it is computed
+from.
+"""
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -10,6 +18,69 @@ import numpy as np
 from .contact import contact_length, contact_pressure, tyre_force
 from .road_profile import WHEELS
 from .vehicle import VEHICLE_COORDINATES
+
+
+class FrozenList(tuple):
+    """An immutable sequence that compares equal to a list with the same items.
+
+    Code written when the field was a list (``result.switches == []``) keeps
+    working; ``append`` and item assignment do not exist.
+    """
+
+    __slots__ = ()
+
+    def __eq__(self, other):
+        if isinstance(other, list):
+            return list(self) == other
+        return tuple.__eq__(self, other)
+
+    def __ne__(self, other):
+        return not self == other
+
+    __hash__ = tuple.__hash__
+
+    def __repr__(self):
+        return f"FrozenList({list(self)!r})"
+
+
+class FrozenDict(dict):
+    """A dict that refuses changes (TypeError); JSON-serialisable as a dict."""
+
+    def _refuse(self, *args, **kwargs):
+        raise TypeError(f"{type(self).__name__} is immutable")
+
+    __setitem__ = __delitem__ = __ior__ = _refuse
+    clear = pop = popitem = setdefault = update = _refuse
+
+    def __reduce__(self):
+        return (FrozenDict, (dict(self),))
+
+    def copy(self):
+        """A plain, mutable dict with the same items."""
+        return dict(self)
+
+
+def freeze(value):
+    """``value`` with every dict a FrozenDict, every list a FrozenList and arrays read-only.
+
+    Arrays are made read-only in place (no copy: a result's histories can be large).
+    """
+    if isinstance(value, dict):
+        return FrozenDict({key: freeze(item) for key, item in value.items()})
+    if isinstance(value, (list, tuple)) and not hasattr(value, "_fields"):
+        return FrozenList(freeze(item) for item in value)
+    if isinstance(value, np.ndarray):
+        value.flags.writeable = False
+    return value
+
+
+def thaw(value):
+    """Plain, mutable copies of what :func:`freeze` made immutable (for JSON summaries)."""
+    if isinstance(value, dict):
+        return {key: thaw(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)) and not hasattr(value, "_fields"):
+        return [thaw(item) for item in value]
+    return value
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,12 +131,26 @@ class SimulationResult:
     switches: list
     separation_intervals: list = field(default_factory=list)
 
+    def __post_init__(self):
+        for item in dataclasses.fields(self):
+            value = getattr(self, item.name)
+            if item.name in ("scenario", "road", "separation"):
+                continue
+            if item.name == "static" and dataclasses.is_dataclass(value):
+                for part in dataclasses.fields(value):
+                    freeze(getattr(value, part.name))
+                continue
+            if item.name == "separation_intervals":
+                # per wheel, intervals as (start, end) pairs of floats
+                value = FrozenList(FrozenList(tuple(pair) for pair in wheel) for wheel in value)
+            object.__setattr__(self, item.name, freeze(value))
+
     @cached_property
     def tyre_forces(self):
         """``F_Lj = s_j Qbar_j`` (N, Eq. 5); bilateral ``Qbar_j`` without separation."""
         if not self.separation:
-            return tyre_force(self.verifying_values, separation=False)
-        return tyre_force(self.contact_states * self.verifying_values)
+            return freeze(tyre_force(self.verifying_values, separation=False))
+        return freeze(tyre_force(self.contact_states * self.verifying_values))
 
     @property
     def body_acceleration(self):
@@ -75,15 +160,22 @@ class SimulationResult:
     @cached_property
     def contact_lengths(self):
         """Contact length ``d_cj`` of each wheel (MODEL_NOTES 2.2), m."""
-        return contact_length(self.scenario.vehicle.wheel_radius, self.tyre_deflection) \
-            * (self.tyre_forces > 0)
+        return freeze(contact_length(self.scenario.vehicle.wheel_radius, self.tyre_deflection)
+                      * (self.tyre_forces > 0))
 
     @cached_property
     def contact_pressures(self):
-        """Pressure amplitude ``P_j = F_Lj / (b_L I_0)`` (Pa); ``inf`` for a line contact."""
+        """Pressure amplitude ``P_j = F_Lj / (b_L I_0)`` (Pa); ``inf`` for a line contact.
+
+        A line contact is a positive tyre force with zero contact length (the
+        damper holds the wheel on the road while ``dz <= 0``, e.g. just after
+        landing): the pressure is unbounded there. These ``inf`` entries (also
+        in the ``*_contact_pressure_Pa`` columns of ``history.csv``) are the
+        only non-finite numbers any output holds, by design.
+        """
         vehicle = self.scenario.vehicle
-        return contact_pressure(self.tyre_forces, self.contact_lengths,
-                                vehicle.wheel_width, vehicle.pressure_integral_ratio)
+        return freeze(contact_pressure(self.tyre_forces, self.contact_lengths,
+                                       vehicle.wheel_width, vehicle.pressure_integral_ratio))
 
     @property
     def contact_loss_time(self):
@@ -142,7 +234,7 @@ class SimulationResult:
             "parameters": self.scenario.parameters(),
             "road_model": dict(self.road.description, name=self.road.name,
                                coordinates=self.road.size),
-            "integrator": self.integrator,
+            "integrator": thaw(self.integrator),
             "separation": self.separation,
             "samples": int(self.times.size),
             "contact_loss_time_s": self.contact_loss_time,
@@ -157,7 +249,9 @@ class SimulationResult:
                                         zip(WHEELS, self.static.suspension_forces)},
                 "equation_52_tyre_force_N": self.static.expected_tyre_force,
                 "equation_52_suspension_force_N": self.static.expected_suspension_force,
-                "equation_52_relative_residual": self.static.equation_52_residual(),
+                # relative to loads that are zero without gravity: undefined then
+                "equation_52_relative_residual": self.static.equation_52_residual()
+                if self.static.expected_suspension_force > 0 else None,
                 "body_bounce_m": float(self.static.coordinates[0]),
                 "axle_bounce_m": float(self.static.coordinates[2]),
                 "road_deflection_m": {w: float(v) for w, v in
