@@ -4,26 +4,58 @@ Thin layers over :func:`galerkin.simulate`, :func:`galerkin.stability.stability`
 and :func:`verification.report.generate_report`. With ``--json`` stdout
 carries only the JSON summary; progress and messages go to stderr.
 
-Exit status: 0 success; 1 ``stability`` found an unstable discretisation
-(or ``report`` a failed check); 2 bad input (the message names the
-parameter, its value and what is allowed); 3 contact chattering; 4
-``simulate`` refused an unstable discretisation (see ``--allow-unstable``).
+Exit status (:data:`EXIT_CODES`; a bad input never shows a traceback):
+
+0
+    success;
+1
+    ``stability`` found an unstable discretisation, or ``report`` a failed check;
+2
+    bad input, named with its value and what is allowed: a parameter or
+    option, what the values imply together (:mod:`galerkin.validation`), a
+    step the resolution guard refuses (:mod:`galerkin.resolution`, see
+    ``--allow-unresolved``), a result that would not be finite, or an output
+    location that is not a writable directory, is being written by another
+    run, or holds a fuller report - all checked before the run;
+3
+    contact chattering (:class:`~galerkin.errors.ChatteringError`);
+4
+    ``simulate`` refused an unstable discretisation (see ``--allow-unstable``);
+70
+    an internal error - a defect; the message and traceback ask for a report;
+130, 143
+    interrupted by SIGINT (Ctrl-C) or SIGTERM: temporary files are removed and
+    an earlier output set is left complete;
+141
+    stdout was closed before the output was written (``| head``).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import math
+import os
 import sys
+import traceback
+import warnings
 
 from . import __version__
-from .errors import ChatteringError, ParameterError
+from .errors import ChatteringError, ParameterError, TerminationRequested
 from .integrators import METHODS
 from .road_models import BASES, TYRE_READINGS, road_model_names, road_option_names
 from .road_profile import WHEELS
 from .scenario import SCENARIOS, named_scenario
 from .simulate import UnstableDiscretisationError, simulate
 from .stability import METHODS as STABILITY_METHODS
+
+EXIT_CODES = {0: "success", 1: "unstable discretisation found, or a report check failed",
+              2: "bad input or output location", 3: "contact chattering",
+              4: "unstable discretisation refused", 70: "internal error",
+              130: "interrupted (SIGINT)", 141: "stdout closed early (SIGPIPE)",
+              143: "terminated (SIGTERM)"}
+"""Exit status of ``halfcar`` -> meaning (module docstring)."""
 
 
 def _assignment(text):
@@ -94,6 +126,10 @@ def build_parser():
     sim.add_argument("--allow-unstable", action="store_true",
                      help="integrate even if the eigenvalue check finds a growing mode "
                           "(for study; a warning goes to stderr)")
+    sim.add_argument("--allow-unresolved", action="store_true",
+                     help="run the paper (or event-implicit) integrator even if its step "
+                          "does not resolve the contact's time scales (a warning goes to "
+                          "stderr)")
     sim.set_defaults(handler=_simulate)
     stab = commands.add_parser(
         "stability", help="eigenvalues of the coupled system in every contact state: the "
@@ -122,14 +158,13 @@ def build_parser():
 
 
 def _report(arguments):
-    from verification.report import REPORT_FILE, STUDIES, generate_report
+    from verification.report import REPORT_FILE, generate_report, report_directory, study_keys
 
-    for key in arguments.only or []:
-        if key not in STUDIES:
-            raise ParameterError("--only", key, "one of " + ", ".join(STUDIES))
-    directory = arguments.out or ("reports/quick" if arguments.quick else "reports")
-    results, _ = generate_report(directory, quick=arguments.quick, keys=arguments.only,
-                                 progress=not arguments.quiet)
+    keys = study_keys(arguments.only)
+    directory = arguments.out if arguments.out is not None \
+        else report_directory(arguments.quick, keys)
+    results, _ = generate_report(directory, quick=arguments.quick, keys=keys,
+                                 progress=not arguments.quiet, name="--out")
     checks = [c for r in results for c in r.checks]
     failed = [c for c in checks if not c.passed]
     print(f"{len(checks) - len(failed)}/{len(checks)} checks passed; report: "
@@ -174,18 +209,26 @@ def _simulate(arguments):
     options = dict(road=road, integrator=arguments.integrator,
                    progress=not arguments.quiet, tyre_reading=arguments.tyre_reading,
                    allow_unstable=arguments.allow_unstable,
+                   allow_unresolved=arguments.allow_unresolved,
                    **road_options_from_arguments(arguments, road))
     if arguments.spectral_radius is not None:
         options["spectral_radius"] = arguments.spectral_radius
-    result = simulate(scenario, separation=not arguments.no_separation, **options)
-    if arguments.out:
-        from .output import write_result
-        companion = simulate(scenario, separation=arguments.no_separation, **options)
-        for path in write_result(arguments.out, result, companion):
+    if arguments.out is None:
+        result = simulate(scenario, separation=not arguments.no_separation, **options)
+    else:
+        from .output import SIMULATE_MEMBERS, open_output_set, write_result
+
+        # checked and locked before the runs: a bad --out costs nothing
+        with open_output_set(arguments.out, name="--out", kind="simulate",
+                             legacy_members=SIMULATE_MEMBERS) as output:
+            result = simulate(scenario, separation=not arguments.no_separation, **options)
+            companion = simulate(scenario, separation=arguments.no_separation, **options)
+            write_result(output, result, companion)
+        for path in output.written:
             print(f"wrote {path}", file=sys.stderr)
     summary = result.summary()
     if arguments.json:
-        json.dump(summary, sys.stdout, indent=2)
+        json.dump(summary, sys.stdout, indent=2, allow_nan=False)
         sys.stdout.write("\n")
         return 0
     print(f"scenario {scenario.name}: road {result.road.name}, "
@@ -201,9 +244,44 @@ def _simulate(arguments):
     return 0
 
 
-def _stability(arguments):
-    from .stability import stability
+def _non_finite_path(data, path="report"):
+    """Where ``data`` (nested dicts and lists) holds a non-finite float, or None."""
+    if isinstance(data, dict):
+        for key, value in data.items():
+            found = _non_finite_path(value, f"{path}.{key}")
+            if found:
+                return found
+    elif isinstance(data, (list, tuple)):
+        for index, value in enumerate(data):
+            found = _non_finite_path(value, f"{path}[{index}]")
+            if found:
+                return found
+    elif isinstance(data, float) and not math.isfinite(data):
+        return path
+    return None
 
+
+def _stability_report(scenario, road, arguments):
+    """One road model's stability report, its inputs checked first, its numbers after."""
+    from .road_models import build_road
+    from .stability import stability
+    from .system import CoupledSystem
+    from .validation import check_finite_arrays, check_guard_precision
+
+    road_model = build_road(scenario, road,
+                            **road_options_from_arguments(arguments, road, strict=False))
+    check_guard_precision(CoupledSystem(scenario, road_model,
+                                        separation=not arguments.no_separation,
+                                        tyre_reading=arguments.tyre_reading))
+    report = stability(scenario, road=road_model, separation=not arguments.no_separation,
+                       tyre_reading=arguments.tyre_reading, method=arguments.method)
+    where = _non_finite_path(report.summary())
+    if where:
+        check_finite_arrays(scenario, {where: [math.nan]})
+    return report
+
+
+def _stability(arguments):
     scenario = scenario_from_arguments(arguments)
     if arguments.rigid_road:
         roads = ["rigid"]
@@ -217,14 +295,12 @@ def _stability(arguments):
             raise ParameterError(f"--{name}", value, "a road model that takes it: "
                                  + ", ".join(r for r in road_model_names()
                                              if name in road_option_names(r)))
-    reports = [stability(scenario, road=road, separation=not arguments.no_separation,
-                         tyre_reading=arguments.tyre_reading, method=arguments.method,
-                         **road_options_from_arguments(arguments, road, strict=False))
-               for road in roads]
+    reports = [_stability_report(scenario, road, arguments) for road in roads]
     stable = all(report.stable for report in reports)
     if arguments.json:
         json.dump({"scenario": scenario.name, "stable": stable,
-                   "analyses": [report.summary() for report in reports]}, sys.stdout, indent=2)
+                   "analyses": [report.summary() for report in reports]}, sys.stdout, indent=2,
+                  allow_nan=False)
         sys.stdout.write("\n")
     else:
         print(f"scenario {scenario.name}: {'stable' if stable else 'UNSTABLE'} "
@@ -258,25 +334,49 @@ def _join_negative_values(argv):
     return joined
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Warnings as ``halfcar: warning: ...`` lines on stderr (no source location)."""
+    print(f"halfcar: warning: {message}", file=sys.stderr)
+
+
 def main(argv=None):
-    """Entry point of the ``halfcar`` console script; returns the exit status."""
+    """Entry point of the ``halfcar`` console script; returns the exit status (:data:`EXIT_CODES`)."""
+    from .output import termination_as_exception
+
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
     try:
         arguments = parser.parse_args(_join_negative_values(argv))
     except SystemExit as exit_:  # argparse has printed its message
         return int(exit_.code or 0)
-    try:
-        return arguments.handler(arguments)
-    except ParameterError as error:
-        print(f"halfcar: error: {error}", file=sys.stderr)
-        return 2
-    except ChatteringError as error:
-        print(f"halfcar: error: {error}", file=sys.stderr)
-        return 3
-    except UnstableDiscretisationError as error:
-        print(f"halfcar: error: {error}", file=sys.stderr)
-        return 4
+    with warnings.catch_warnings(), termination_as_exception():
+        warnings.showwarning = _show_warning
+        try:
+            return arguments.handler(arguments)
+        except ParameterError as error:  # NonFiniteResultError, OutputLocationError too
+            print(f"halfcar: error: {error}", file=sys.stderr)
+            return 2
+        except ChatteringError as error:
+            print(f"halfcar: error: {error}", file=sys.stderr)
+            return 3
+        except UnstableDiscretisationError as error:
+            print(f"halfcar: error: {error}", file=sys.stderr)
+            return 4
+        except TerminationRequested:
+            print("halfcar: terminated; temporary files removed", file=sys.stderr)
+            return 143
+        except KeyboardInterrupt:
+            print("halfcar: interrupted; temporary files removed", file=sys.stderr)
+            return 130
+        except BrokenPipeError:  # stdout closed early (| head): nothing more to say
+            with contextlib.suppress(OSError, ValueError, AttributeError):
+                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return 141
+        except Exception:  # noqa: BLE001 - a defect: say so, with the traceback
+            print("halfcar: internal error (a defect: please report the command line and "
+                  "the traceback below)", file=sys.stderr)
+            traceback.print_exc(file=sys.stderr)
+            return 70
 
 
 if __name__ == "__main__":  # pragma: no cover

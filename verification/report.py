@@ -1,9 +1,16 @@
 """The verification report: run the studies, write Markdown, PNG, CSV and JSON.
 
 ``halfcar report`` (the project's main job) calls :func:`generate_report`.
-Every number in the report is computed by the studies in this package;
-each file is written atomically, the Markdown last, so an interrupted run
-never leaves a report that disagrees with its figures and data.
+Every number in the report is computed by the studies in this package.
+
+The report is one output set (:class:`galerkin.output.OutputSet`): its
+location is checked and locked before any study runs, its files are staged
+and moved into place with a manifest (``manifest.json``) written last, so an
+interrupted or failed run leaves the previous report as it was and never a
+mixture. A run never replaces a report that holds studies it does not run:
+``--only`` without ``--out`` writes to ``<default>/partial/<keys>``
+(:func:`report_directory`), and ``--only`` into a directory with a fuller
+report is refused (:func:`check_no_studies_dropped`).
 """
 
 from __future__ import annotations
@@ -12,6 +19,7 @@ import csv
 import datetime
 import importlib
 import io
+import json
 import math
 import os
 import platform
@@ -22,7 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from galerkin.output import save_figure, write_json, write_text
+from galerkin.errors import OutputLocationError, ParameterError
+from galerkin.output import OutputSet, check_output_directory, open_output_set
 
 STUDIES = {
     "paper_example": "verification.study_paper_example:paper_example_study",
@@ -37,6 +46,63 @@ STUDIES = {
 """Studies in report order: key -> ``"module:function"``."""
 
 REPORT_FILE = "verification_report.md"
+
+REPORT_MEMBERS = ("report.json", REPORT_FILE, "csv", "figures")
+"""Top-level members of a report written before manifests existed."""
+
+PARTIAL_DIRECTORY = "partial"
+"""Subdirectory of the default report directory for runs of some studies only."""
+
+
+def study_keys(keys=None):
+    """The study keys to run, in the order given, duplicates dropped; all by default."""
+    if keys is None:
+        return list(STUDIES)
+    keys = list(dict.fromkeys(keys))
+    for key in keys:
+        if key not in STUDIES:
+            raise ParameterError("--only", key, "one of " + ", ".join(STUDIES))
+    return keys
+
+
+def report_directory(quick=False, keys=None):
+    """Default output directory: ``reports`` (``reports/quick``), and for some
+    studies only ``<that>/partial/<key>+<key>``, so a partial run never lands
+    on a complete report.
+
+    >>> report_directory(), report_directory(True, ["closed_form", "speed"])
+    ('reports', 'reports/quick/partial/closed_form+speed')
+    """
+    base = "reports/quick" if quick else "reports"
+    keys = study_keys(keys)
+    if keys == list(STUDIES):
+        return base
+    return f"{base}/{PARTIAL_DIRECTORY}/{'+'.join(keys)}"
+
+
+def existing_studies(directory):
+    """Study keys of the report in ``directory`` (from its report.json), empty if none."""
+    try:
+        data = json.loads((Path(directory) / "report.json").read_text(encoding="utf-8"))
+        return list(data["studies"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return []
+
+
+def check_no_studies_dropped(directory, keys, name="directory"):
+    """Raise OutputLocationError if the report in ``directory`` has studies ``keys`` lacks.
+
+    Writing there would replace a fuller report with a partial one.
+    """
+    dropped = [key for key in existing_studies(directory) if key not in keys]
+    if dropped:
+        raise OutputLocationError(
+            name, str(directory),
+            f"a directory without a report of other studies: it holds a report with "
+            f"{', '.join(dropped)} as well, which a run of {', '.join(keys)} would replace; "
+            "leave --out out (a partial run goes to "
+            f"{PARTIAL_DIRECTORY}/{'+'.join(keys)} under the default directory) or choose "
+            "another directory")
 
 
 def load_study(key):
@@ -143,13 +209,24 @@ def _jsonable(value):
     return value
 
 
-def write_report(directory, results, quick=False):
-    """Write the report for ``results`` into ``directory``; return the paths."""
+def write_report(target, results, quick=False):
+    """Write the report for ``results``; return the member paths.
+
+    ``target`` is a directory (an output set is opened and committed) or an
+    open :class:`~galerkin.output.OutputSet`.
+    """
+    if not isinstance(target, OutputSet):
+        with open_output_set(target, kind="report", legacy_members=REPORT_MEMBERS) as output:
+            write_report(output, results, quick)
+        return output.written
+    return _write_report(target, results, quick)
+
+
+def _write_report(output, results, quick):
     from matplotlib.figure import Figure
 
-    directory = Path(directory)
+    first = len(output.written)
     environment = environment_record(results)
-    written = []
     all_checks = [(r, c) for r in results for c in r.checks]
     failed = [(r, c) for r, c in all_checks if not c.passed]
     lines = [
@@ -179,9 +256,7 @@ def write_report(directory, results, quick=False):
                                  [[c.name, c.value, c.unit, c.band_text(), c.passed, c.note]
                                   for c in result.checks]), ""]
         for table in result.tables:
-            path = directory / "csv" / f"{table.key}.csv"
-            write_text(path, _csv_text(table.columns, table.rows))
-            written.append(path)
+            output.write_text(f"csv/{table.key}.csv", _csv_text(table.columns, table.rows))
             lines += [f"### {table.title}", "", markdown_table(table.columns, table.rows), ""]
             if table.note:
                 lines += [table.note, ""]
@@ -189,8 +264,7 @@ def write_report(directory, results, quick=False):
         for figure_spec in result.figures:
             figure = Figure(figsize=figure_spec.size)
             figure_spec.draw(figure)
-            path = save_figure(figure, directory / "figures" / figure_spec.filename)
-            written.append(path)
+            output.save_figure(figure, f"figures/{figure_spec.filename}")
             lines += [f"![{figure_spec.caption}](figures/{figure_spec.filename})", "",
                       f"*{figure_spec.caption}*", ""]
     lines += ["## Environment", "", markdown_table(
@@ -209,19 +283,31 @@ def write_report(directory, results, quick=False):
                                             "passed": c.passed, "note": c.note}
                                            for c in r.checks],
                                 "data": r.data} for r in results}}
-    path = directory / "report.json"
-    write_json(path, _jsonable(data))
-    written.append(path)
-    path = directory / REPORT_FILE
-    write_text(path, "\n".join(lines))
-    written.append(path)
-    return written
+    output.write_json("report.json", _jsonable(data))
+    output.write_text(REPORT_FILE, "\n".join(lines))
+    return output.written[first:]
 
 
-def generate_report(directory, quick=False, keys=None, progress=True):
-    """Run the studies and write the report; returns ``(results, paths)``."""
-    results = run_studies(quick=quick, keys=keys, progress=progress)
-    return results, write_report(directory, results, quick=quick)
+def generate_report(directory=None, quick=False, keys=None, progress=True, name="directory"):
+    """Run the studies and write the report; returns ``(results, paths)``.
+
+    The location is checked and locked before any study runs (a bad one
+    raises :class:`~galerkin.errors.OutputLocationError` at once, not after
+    ten minutes of studies). ``directory`` defaults to
+    :func:`report_directory`. ``name`` is how the caller named the
+    directory, for messages (``"--out"``).
+    """
+    keys = study_keys(keys)
+    directory = report_directory(quick, keys) if directory is None else directory
+    check_output_directory(directory, name)
+    check_no_studies_dropped(directory, keys, name)
+    with open_output_set(directory, name=name, kind="report",
+                         legacy_members=REPORT_MEMBERS) as output:
+        check_no_studies_dropped(directory, keys, name)  # again, now under the lock
+        results = run_studies(quick=quick, keys=keys, progress=progress)
+        _write_report(output, results, quick)
+    return results, output.written
 
 
-__all__ = ["STUDIES", "generate_report", "run_studies", "write_report"]
+__all__ = ["STUDIES", "generate_report", "run_studies", "write_report", "report_directory",
+           "study_keys", "check_no_studies_dropped", "REPORT_FILE"]
