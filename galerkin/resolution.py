@@ -250,7 +250,8 @@ def resolution_decision(system, integrator, substeps=None):
     dict
         ``decision`` (``"ok"``, ``"warn"`` or ``"refuse"``), ``reason``,
         ``suggested_time_step_s`` (the largest (internal) step the guard
-        calls ok, nice-rounded down; None when there is nothing to resolve),
+        calls ok, rounded down to 1, 2 or 5 times a power of ten; None when
+        there is nothing to resolve), ``largest_ok_step_s`` (unrounded),
         ``step_s`` (the step judged), ``substeps`` and ``substeps_chosen``
         (``event-implicit``), ``time_scales``.
     """
@@ -277,7 +278,7 @@ def resolution_decision(system, integrator, substeps=None):
         reason += f" (substeps {substeps} chosen by the guard for the output step {dt:.3g} s)"
     suggested = None if ok_step is None else nice_floor(ok_step)
     return dict({"decision": decision, "reason": reason, "suggested_time_step_s": suggested,
-                 "step_s": step}, **record)
+                 "step_s": step, "largest_ok_step_s": ok_step}, **record)
 
 
 def refusal(decision, integrator, time_step):
@@ -289,7 +290,7 @@ def refusal(decision, integrator, time_step):
     if integrator == "paper":
         remedy = f"--dt {suggested:g} (run.time_step)"
     else:
-        needed = math.ceil(time_step / suggested * (1 - 1e-12))
+        needed = math.ceil(time_step / decision["largest_ok_step_s"] * (1 - 1e-12))
         remedy = (f"substeps={needed} (or leave substeps out: the guard chooses them), "
                   f"or --dt {suggested:g}")
     allowed = (f"a step that resolves the time scales the contact sees: {decision['reason']}. "

@@ -382,3 +382,288 @@ def test_property_good_values_are_accepted(target, factor):
     record = cls(**{field: value})
     assert Scenario(**{section: record}).wheel_positions[0] > 0
     assert getattr(record, field) == value
+
+
+# ---------------------------------------------------------------------------
+# Issue 11, section 1: huge, tiny or degenerate finite inputs
+# ---------------------------------------------------------------------------
+@pytest.mark.parametrize("assignment, name", [
+    ("young_modulus=1e308", "road_beam.young_modulus"),   # was: peak acceleration nan, exit 0
+    ("body_mass=1e308", "vehicle.body_mass"),
+    ("density=1e308", "road_beam.density"),
+    ("left_height=1e308", "profile.left_height"),
+    ("left_length=1e-300", "profile.left_length"),        # was: ZeroDivisionError traceback
+    ("tyre_stiffness=1e308", "vehicle.tyre_stiffness"),   # was: ValueError traceback
+    ("left_length=1e308", "profile.left_length"),         # was: OverflowError traceback
+    ("body_mass=1e-320", "vehicle.body_mass"),            # was: exit 4 blaming the tyre reading
+    ("axle_mass=1e-9", "vehicle.axle_mass"),              # was: exit 4 (now the guard's precision)
+    ("offset=1e308", "profile.offset"),
+    ("run.duration=1e308", "run.duration"),               # section 8: blamed run.time_step
+])
+def test_cli_extreme_values_name_the_input(capsys, assignment, name):
+    status, out, err = run_cli(capsys, "--set", "run.duration=1.5", "--set", assignment)
+    assert status == 2, err
+    assert out == ""
+    assert err.startswith(f"halfcar: error: {name} = ")
+    assert "Traceback" not in err and "nan" not in err.split("is not allowed")[0]
+
+
+def test_stability_of_an_overflowing_tyre_is_refused(capsys):
+    """Issue: halfcar stability --road galerkin --set tyre_stiffness=1e308 said "stable"."""
+    status = main(["stability", "--road", "galerkin", "--set", "tyre_stiffness=1e308"])
+    out, err = capsys.readouterr()
+    assert status == 2 and out == ""
+    assert err.startswith("halfcar: error: vehicle.tyre_stiffness = 1e+308 is not allowed: a "
+                          "value for which the axle bounce frequency")
+
+
+def test_stability_beyond_the_guards_precision_is_refused(capsys):
+    """axle_mass = 1e-9: the tyre damping rate c_L mu = 1.2e14 1/s; the
+    eigenvalues' round-off (eps times that) is far above the growth tolerance."""
+    status = main(["stability", "--road", "galerkin", "--set", "axle_mass=1e-9"])
+    err = capsys.readouterr().err
+    assert status == 2
+    assert "vehicle.axle_mass = 1e-09 is not allowed" in err
+    assert "eigenvalue guard cannot tell a growing mode" in err
+
+
+def test_implied_scales_message_names_the_quantity():
+    error = raises("road_beam.young_modulus", 1e308, paper_scenario().replace,
+                   young_modulus=1e308)
+    assert "road bending stiffness per width E h_B^3 / 12" in error.allowed
+    assert "between 1e-100 and 1e+100 N m" in error.allowed
+    assert "road_beam.height, which is closer" in error.allowed
+
+
+def test_the_paper_scale_range_is_accepted():
+    """The validator is not over-strict: each input scaled by 1e-3 or 1e3 (far
+    outside a real car, well inside double precision) is accepted, except
+    where it breaks a geometric rule (patches inside the beam)."""
+    base = paper_scenario()
+    geometric = {"vehicle.wheel_half_track", "vehicle.wheel_width", "road_beam.length"}
+    for name, value in base.parameters().items():
+        if isinstance(value, float) and value != 0 and name not in geometric \
+                and name not in ("run.duration", "run.time_step"):
+            for factor in (1e-3, 1e3):
+                assert base.replace(**{name: value * factor}) is not None, (name, factor)
+
+
+def test_a_non_finite_history_never_leaves_simulate(monkeypatch):
+    """The last line of defence: a history with nan (simulated here by a
+    recorder that loses one value) raises NonFiniteResultError naming the
+    time, the quantity and the input furthest from the paper's example."""
+    import importlib
+    from galerkin.errors import NonFiniteResultError
+    from galerkin.integrators import Recorder
+
+    class Losing(Recorder):
+        def record(self, *args):
+            super().record(*args)
+            if self.filled > 7:
+                self.accelerations[7, 0] = np.nan
+
+    monkeypatch.setattr(importlib.import_module("galerkin.simulate"), "Recorder", Losing)
+    scenario = paper_scenario().replace(duration=0.2, speed=1000.0)
+    with pytest.raises(NonFiniteResultError) as info:
+        simulate(scenario)
+    assert info.value.name == "profile.speed" and info.value.value == 1000.0
+    assert info.value.quantity == "accelerations at t = 0.0007 s"
+    assert "accelerations at t = 0.0007 s is finite" in str(info.value)
+
+
+def test_history_memory_is_checked_before_the_run():
+    """1e8 samples are within RunControls' limit, but 1e8 * 3 * 9 doubles of
+    history (about 25 GB) are beyond half of any machine this runs on."""
+    from galerkin.simulate import history_bytes
+    from galerkin.system import CoupledSystem
+    scenario = paper_scenario().replace(duration=1e4)
+    system = CoupledSystem(scenario, galerkin_road(scenario))
+    assert history_bytes(system, None) == scenario.run.sample_count * (8 * (3 * 9 + 18) + 2)
+    error = raises("run.duration", 1e4, simulate, scenario)
+    assert "fit in memory" in error.allowed
+
+
+# ---------------------------------------------------------------------------
+# Issue 11, section 2: the resolution guard of the fixed-step integrators
+# ---------------------------------------------------------------------------
+LIGHT_AXLE = {"axle_mass": 1.0, "axle_roll_inertia": 1.0, "duration": 1.5}
+
+
+def test_paper_example_passes_the_guard(scenario):
+    """The paper's example at its dt = 1e-4 s: "ok", nothing changed; the
+    largest rate x step is the tyre damper's, 250 1/s x 1e-4 s = 0.025."""
+    import warnings
+    short = scenario.replace(duration=0.2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        paper = simulate(short, integrator="paper")
+        implicit = simulate(short, integrator="event-implicit")
+    decision = paper.integrator["resolution"]
+    assert decision["decision"] == "ok" and decision["step_s"] == 1e-4
+    assert decision["time_scales"]["tyre_damper_rate_1_s"] == pytest.approx(249.56, abs=0.01)
+    assert implicit.integrator["substeps"] == 1
+    assert implicit.integrator["resolution"]["substeps_chosen"] is True
+    assert simulate(short).integrator["resolution"]["decision"] == "ok"
+
+
+def test_fem_default_passes_the_guard_with_one_substep(scenario):
+    """FE road, 112 elements, event-implicit at dt = 1e-4 s: "ok" with
+    substeps 1 (the landed numbers); its tyre-coupled rate is 594 1/s."""
+    from galerkin.resolution import resolution_decision
+    from galerkin.road_models import build_road
+    from galerkin.system import CoupledSystem
+    system = CoupledSystem(scenario, build_road(scenario, "fem"))
+    decision = resolution_decision(system, "event-implicit")
+    assert decision["decision"] == "ok" and decision["substeps"] == 1
+    assert decision["time_scales"]["tyre_damper_rate_1_s"] == pytest.approx(594.3, abs=0.1)
+
+
+def test_paper_refuses_an_unresolved_step_and_suggests_one(scenario, capsys):
+    """Issue: axle and roll inertia of 1 kg, 1 kg m^2 at dt = 1e-4 s gave 0.170 /
+    0.258 s with 5,552 switches (exact: 0.045 / 0.179 s, 8). The fastest vehicle
+    mode, 1.27e5 1/s, times the step is 12.7 > 2: refused, suggesting 5e-6 s."""
+    from galerkin.errors import UnresolvedTimeStepError
+    with pytest.raises(UnresolvedTimeStepError) as info:
+        simulate(scenario.replace(**LIGHT_AXLE), integrator="paper")
+    assert_names(info.value, "run.time_step", 1e-4)
+    assert info.value.suggested_time_step == 5e-6
+    assert "Use --dt 5e-06" in str(info.value)
+    status, out, err = run_cli(capsys, "--integrator", "paper", "--set", "axle_mass=1",
+                               "--set", "axle_roll_inertia=1", "--set", "run.duration=1.5")
+    assert status == 2 and out == "" and "run.time_step = 0.0001 is not allowed" in err
+
+
+def test_paper_at_a_coarse_step_is_refused(capsys):
+    """Issue: --integrator paper --dt 0.1 lost the left wheel's separation
+    without a warning. 250 1/s x 0.1 s = 25."""
+    status, _, err = run_cli(capsys, "--integrator", "paper", "--dt", "0.1")
+    assert status == 2 and "run.time_step = 0.1 is not allowed" in err
+    assert "--dt 0.002" in err
+
+
+def test_allow_unresolved_runs_with_a_warning(scenario):
+    from galerkin.errors import UnresolvedTimeStepWarning
+    with pytest.warns(UnresolvedTimeStepWarning, match="resolution guard .refuse."):
+        result = simulate(scenario.replace(time_step=0.1), integrator="paper",
+                          allow_unresolved=True)
+    assert result.integrator["resolution"]["decision"] == "refuse"
+    assert result.integrator["resolution"]["allowed_unresolved"] is True
+
+
+def test_a_bump_too_short_for_the_paper_step(scenario):
+    """A 0.1 mm bump passes in 3.6e-5 s, under 2 steps of 1e-4 s: the paper's
+    procedure, which samples the road on the grid, may step over it."""
+    from galerkin.errors import UnresolvedTimeStepError
+    with pytest.raises(UnresolvedTimeStepError) as info:
+        simulate(scenario.replace(left_length=1e-4, duration=1.0), integrator="paper")
+    assert "left bump" in str(info.value) and "steps per bump" in str(info.value)
+
+
+def test_event_implicit_chooses_its_substeps(scenario):
+    """A 10 kg axle (10 kg m^2): fastest vehicle mode 1.27e4 1/s, so at dt =
+    2e-4 s the guard takes 3 substeps (h = 6.7e-5 s, rate x h = 0.85). Its
+    run has the exact integrator's 7 switches and contact-loss times within
+    2e-5 s of them (measured 5.8e-6 s; second order at h); the user's
+    substeps=1 (rate x h = 2.5) is refused, and run anyway it switches 11
+    times."""
+    import warnings
+    from galerkin.errors import UnresolvedTimeStepError
+    light = scenario.replace(axle_mass=10.0, axle_roll_inertia=10.0, duration=0.75,
+                             start_time=0.05, time_step=2e-4)
+    exact = simulate(light)
+    chosen = simulate(light, integrator="event-implicit")
+    assert chosen.integrator["substeps"] == 3
+    assert "substeps 3 chosen by the guard" in chosen.integrator["resolution"]["reason"]
+    assert len(chosen.switches) == len(exact.switches) == 7
+    for wheel in ("left", "right"):
+        assert abs(chosen.contact_loss_time[wheel] - exact.contact_loss_time[wheel]) < 2e-5
+    with pytest.raises(UnresolvedTimeStepError) as info:
+        simulate(light, integrator="event-implicit", substeps=1)
+    assert "substeps=3" in str(info.value)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        unresolved = simulate(light, integrator="event-implicit", substeps=1,
+                              allow_unresolved=True)
+    assert len(unresolved.switches) == 11
+
+
+def test_a_separation_of_one_paper_step_is_a_warning():
+    from galerkin.resolution import after_run
+    decision = {"decision": "ok", "reason": "fine", "step_s": 1e-4}
+    updated = after_run(decision, "paper", [[(0.5, 0.5001)], [(0.7, 0.8)]])
+    assert updated["decision"] == "warn" and updated["shortest_separation_s"] == \
+        pytest.approx(1e-4)
+    assert after_run(decision, "paper", [[(0.5, 0.5002)], []])["decision"] == "ok"
+    assert after_run(decision, "event-implicit", [[(0.5, 0.50001)], []]) is decision
+
+
+# ---------------------------------------------------------------------------
+# Issue 11, section 7: the Python API
+# ---------------------------------------------------------------------------
+def test_numpy_scalars_are_accepted(scenario):
+    """Issue: np.int64 substeps, np.float32 spectral radius and np.bool_
+    separation were rejected."""
+    short = scenario.replace(duration=0.05)
+    assert simulate(short, substeps=np.int64(2)).integrator["substeps"] == 2
+    implicit = simulate(short, integrator="event-implicit", spectral_radius=np.float32(0.5),
+                        substeps=np.int32(1))
+    assert implicit.integrator["spectral_radius_infinity"] == 0.5
+    assert simulate(short, separation=np.bool_(False)).separation is False
+    assert simulate(short, modes=np.int16(3), full_history=np.bool_(True),
+                    check_stability=np.True_).road.size == 3
+
+
+@pytest.mark.parametrize("option, value", [
+    ("full_history", "no"), ("full_history", 0), ("separation", 1), ("separation", "False"),
+    ("check_stability", 1.0), ("allow_unstable", "yes"), ("allow_unresolved", None),
+    ("progress", "no")])
+def test_flags_must_be_bools(scenario, option, value):
+    """Issue: full_history='no' counted as true."""
+    raises(option, value, simulate, scenario, **{option: value})
+
+
+@pytest.mark.parametrize("option, value", [("integrator", ["event"]),
+                                           ("tyre_reading", {"centre": 1}),
+                                           ("integrator", None)])
+def test_unhashable_names_are_parameter_errors(scenario, option, value):
+    raises(option, value, simulate, scenario, **{option: value})
+
+
+def test_a_list_as_pressure_distribution(scenario):
+    """Issue: a TypeError (unhashable list) instead of a ParameterError."""
+    raises("vehicle.pressure_distribution", ["cosine"], scenario.replace,
+           pressure_distribution=["cosine"])
+    raises("vehicle.pressure_distribution", None, Vehicle, pressure_distribution=None)
+
+
+def test_results_are_immutable(scenario):
+    """Issue: SimulationResult was frozen, but its arrays, lists and dicts could
+    be changed, and contact_loss_time followed the mutation."""
+    result = simulate(scenario.replace(duration=1.2))
+    loss = dict(result.contact_loss_time)
+    for array in (result.times, result.coordinates, result.velocities, result.accelerations,
+                  result.verifying_values, result.contact_states, result.road_deflection,
+                  result.tyre_deflection, result.tyre_forces, result.contact_lengths,
+                  result.contact_pressures, result.static.coordinates,
+                  result.static.tyre_forces):
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] = 1
+    with pytest.raises((TypeError, AttributeError)):
+        result.separation_intervals[0][0] = (0.0, 5.0)
+    with pytest.raises(AttributeError):
+        result.separation_intervals[0].append((0.0, 5.0))
+    with pytest.raises(AttributeError):
+        result.switches.clear()
+    with pytest.raises(TypeError):
+        result.integrator["substeps"] = 7
+    with pytest.raises(TypeError):
+        result.integrator["stability_check"].update(stable=False)
+    with pytest.raises(TypeError):
+        result.integrator["stability_check"]["worst_state"][0] = 0
+    assert result.contact_loss_time == loss
+    # the containers still compare and serialise as before
+    assert result.integrator["stability_check"]["worst_state"] == [1, 1]
+    assert result.switches == list(result.switches) and len(result.switches) == 4
+    summary = result.summary()
+    summary["integrator"]["substeps"] = 7  # a plain copy: free to change
+    assert result.integrator["substeps"] == 1
