@@ -71,7 +71,7 @@ class Record:
             return math.inf
         if not isinstance(default, (int, float)) or default == 0 or value == 0:
             return 0.0
-        return abs(math.log10(abs(value) / abs(default)))
+        return abs(math.log10(abs(value)) - math.log10(abs(default)))  # no underflow
 
     def replace(self, **changes):
         """Return a copy with ``changes`` applied (validated again)."""

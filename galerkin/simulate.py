@@ -16,6 +16,8 @@ import inspect
 import os
 import warnings
 
+import numpy as np
+
 from .errors import ParameterError, UnresolvedTimeStepWarning
 from .integrators import METHODS, Recorder, separation_intervals
 from .integrators.common import AUTO_FULL_HISTORY_SIZE
@@ -29,6 +31,12 @@ from .static import static_state
 from .system import CoupledSystem
 from .threads import single_threaded_blas
 from .validation import check_finite_arrays, check_guard_precision, flag, name_value, plain_value
+
+
+SCALAR_OPTIONS = frozenset({"modes", "basis", "elements", "substeps", "spectral_radius"})
+"""Options of the built-in road models and integrators, all single values
+(checked here: ``basis=np.array([1, 2])`` would make their membership tests
+raise ValueError)."""
 
 
 def split_options(road, options):
@@ -140,6 +148,9 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
     # numpy scalars become Python scalars: the road models and integrators
     # check their options' types strictly
     options = {name: plain_value(value) for name, value in options.items()}
+    for name in SCALAR_OPTIONS & set(options):
+        if isinstance(options[name], (np.ndarray, list, tuple, dict, set)):
+            raise ParameterError(name, options[name], "a single value, not a collection")
     road_options, integrator_options = split_options(road, options)
     road_model = build_road(scenario, road, **road_options)
     road_model = dataclasses.replace(

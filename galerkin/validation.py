@@ -13,7 +13,13 @@ change:
     must be finite and, unless zero, within ``[1e-100, 1e100]`` in SI units:
     then every product or ratio of two of them, as the matrices and the
     integrators form them, stays within double precision's normal range
-    (1e-308 .. 1e308) with a wide margin.
+    (1e-308 .. 1e308) with a wide margin. The masses the model couples (body,
+    axle, their roll inertias over the lever arm squared, the road's modal
+    mass) and its stiffnesses (suspension, tyre, the road's first modal
+    stiffness) may each span at most :data:`RATIO_LIMIT` = 1e10: an axle of
+    6.6e12 kg on a road of 42 kg modal mass made LAPACK report an
+    ill-conditioned matrix (rcond 2.5e-17), a road 1e17 times denser than the
+    paper's broke the event integrator's root bracketing.
 :func:`check_guard_precision` (:func:`galerkin.simulate`, before the eigenvalue guard)
     The guard calls a contact state unstable above a growth rate of
     :data:`~galerkin.stability.GROWTH_TOLERANCE` (1e-6 1/s). Eigenvalues are
@@ -51,6 +57,10 @@ from .errors import NonFiniteResultError, ParameterError
 SCALE_LIMIT = 1e100
 """Largest magnitude (SI units) of a derived scale; ``1 / SCALE_LIMIT`` the smallest non-zero one."""
 
+RATIO_LIMIT = 1e10
+"""Largest ratio of two masses, or of two stiffnesses, of the model: solves and
+eigenvalues then keep about ``eps * RATIO_LIMIT`` = 2e-6 relative accuracy."""
+
 GUARD_ENTRY_LIMIT = 1e-6 / (10.0 * np.finfo(float).eps)
 """Largest ``k / m`` (1/s^2) or ``c / m`` (1/s) entry the eigenvalue guard resolves (4.5e8)."""
 
@@ -69,6 +79,9 @@ class Implied:
         ``"section.field"`` names it depends on, most direct first.
     zero_allowed : bool
         Zero is a legitimate value (a damping rate without damping).
+    kind : str
+        ``"scale"`` (bounded by :data:`SCALE_LIMIT`) or ``"ratio"`` (by
+        :data:`RATIO_LIMIT`).
     """
 
     label: str
@@ -76,6 +89,7 @@ class Implied:
     unit: str
     inputs: tuple
     zero_allowed: bool = False
+    kind: str = "scale"
 
 
 # ---------------------------------------------------------------------------
@@ -102,7 +116,7 @@ def distance_from_paper(scenario, name):
     reference = 1.0 if not isinstance(reference, (int, float)) or reference == 0 else reference
     if value == 0.0:
         return 0.0  # zero cannot make a scale overflow; it is never the one to blame
-    return abs(math.log10(abs(value) / abs(reference)))
+    return abs(math.log10(abs(value)) - math.log10(abs(reference)))  # no underflow of the ratio
 
 
 def furthest_input(scenario, names):
@@ -128,7 +142,7 @@ def refuse(scenario, quantity, requirement):
     raise ParameterError(
         name, value,
         f"a value for which the {quantity.label} is {requirement} (it is "
-        f"{quantity.value:.3g} {quantity.unit}"
+        f"{quantity.value:.3g}{' ' + quantity.unit if quantity.unit else ''}"
         + (f"; it also depends on {', '.join(others)}, "
            + ("which is" if len(others) == 1 else "which are") + " closer to the paper's example"
            if others else "") + ")")
@@ -181,6 +195,8 @@ def implied_quantities(scenario):
                      V + "suspension_damping", V + "suspension_half_spacing"), True),
             Implied("vehicle weight (M_b + M_c) g", (m_b + m_c) * g, "N",
                     (V + "body_mass", V + "axle_mass", "run.gravity"), True),
+            Implied("wheel diameter 2 r_w (contact lengths)", 2 * f(v.wheel_radius), "m",
+                    (V + "wheel_radius",)),
             Implied("static tyre deflection (M_b + M_c) g / (2 k_L)",
                     (m_b + m_c) * g / (2 * k_l), "m",
                     (V + "tyre_stiffness", V + "body_mass", V + "axle_mass", "run.gravity"),
@@ -188,7 +204,46 @@ def implied_quantities(scenario):
         ]
         out += _road_quantities(beam, k_l, c_l)
         out += _profile_quantities(scenario.profile, k_l, c_l)
+        out += _ratios(scenario)
     return out
+
+
+def _spread(label, items, unit):
+    """Implied ``max / min`` of ``items`` ``[(label, value, inputs)]``, blaming both ends."""
+    largest = max(items, key=lambda item: item[1])
+    smallest = min(items, key=lambda item: item[1])
+    ratio = largest[1] / smallest[1]
+    return Implied(f"{label} ratio, largest ({largest[0]}) over smallest ({smallest[0]})",
+                   ratio, unit, tuple(dict.fromkeys(largest[2] + smallest[2])), kind="ratio")
+
+
+def _ratios(scenario):
+    v, beam = scenario.vehicle, scenario.road_beam
+    f = np.float64
+    V, B = "vehicle.", "road_beam."
+    road_inputs = (B + "density", B + "height", B + "width", B + "length")
+    modal_mass = f(beam.density) * f(beam.height) * f(beam.width) * f(beam.length) / 2
+    wave = np.pi / f(beam.length)
+    modal_stiffness = (f(beam.young_modulus) * f(beam.height) ** 3 / 12 * wave**4
+                       + f(beam.foundation_stiffness)) * f(beam.width) * f(beam.length) / 2
+    # as the mass and stiffness matrices hold them, in SI units (kg and kg m^2;
+    # N/m and N m/rad): their spread is what the solves and LAPACK see
+    masses = [("M_b", f(v.body_mass), (V + "body_mass",)),
+              ("J_b", f(v.body_roll_inertia), (V + "body_roll_inertia",)),
+              ("M_c", f(v.axle_mass), (V + "axle_mass",)),
+              ("J_c", f(v.axle_roll_inertia), (V + "axle_roll_inertia",)),
+              ("road modal mass rho h_B b_B L / 2", modal_mass, road_inputs)]
+    stiffnesses = [("2 k_T", 2 * f(v.suspension_stiffness), (V + "suspension_stiffness",)),
+                   ("2 k_T c^2", 2 * f(v.suspension_stiffness)
+                    * f(v.suspension_half_spacing) ** 2,
+                    (V + "suspension_stiffness", V + "suspension_half_spacing")),
+                   ("2 k_L", 2 * f(v.tyre_stiffness), (V + "tyre_stiffness",)),
+                   ("2 k_L b^2", 2 * f(v.tyre_stiffness) * f(v.wheel_half_track) ** 2,
+                    (V + "tyre_stiffness", V + "wheel_half_track")),
+                   ("road's first modal stiffness", modal_stiffness,
+                    (B + "young_modulus", B + "foundation_stiffness", B + "height",
+                     B + "length", B + "width"))]
+    return [_spread("mass", masses, ""), _spread("stiffness", stiffnesses, "")]
 
 
 def _road_quantities(beam, k_l, c_l):
@@ -258,6 +313,8 @@ def _requirement(quantity):
     value = float(quantity.value)
     if not math.isfinite(value):
         return "finite"
+    if quantity.kind == "ratio":
+        return None if value <= RATIO_LIMIT else f"at most {RATIO_LIMIT:g}"
     if value == 0.0:
         return None if quantity.zero_allowed else "positive"
     if not 1.0 / SCALE_LIMIT <= abs(value) <= SCALE_LIMIT:
@@ -347,17 +404,60 @@ def guard_quantities(system):
     return out
 
 
+def free_flight_zeros(vehicle):
+    """Largest modulus (1/s) of the four rigid-body zero eigenvalues of the free vehicle, as computed.
+
+    With both wheels off the road the vehicle has two rigid motions (bounce
+    and roll as a whole), each a double zero eigenvalue in a Jordan block;
+    LAPACK returns them perturbed by about ``sqrt(eps)`` times the matrix's
+    size. This is the dense QR of the same 8 x 8 first-order matrix that the
+    guard's state (0, 0) holds (its road block is decoupled there): 2.7e-8
+    1/s for the paper's vehicle, 2.3e-3 with ``c = 600 m``.
+    """
+    import scipy.linalg as la
+
+    from .vehicle import suspension_matrices
+
+    mass, damping, stiffness = suspension_matrices(vehicle)
+    # divided as galerkin.stability.first_order_matrix divides, so that the
+    # round-off is the guard's own
+    first_order = np.block([[np.zeros((4, 4)), np.eye(4)],
+                            [np.hstack([-stiffness, -damping]) / np.diag(mass)[:, None]]])
+    with np.errstate(all="ignore"):
+        values = la.eigvals(first_order, check_finite=False)
+    return float(np.sort(np.abs(values))[3])
+
+
 def check_guard_precision(system):
     """Raise ParameterError if the eigenvalue guard cannot resolve its growth tolerance.
 
     See the module docstring: every :func:`guard_quantities` entry at most
-    :data:`GUARD_ENTRY_LIMIT`.
+    :data:`GUARD_ENTRY_LIMIT`; and, when the wheels can both leave the road,
+    the free vehicle's rigid-body zeros (:func:`free_flight_zeros`) below
+    half the tolerance by which the guard recognises them
+    (:data:`~galerkin.stability.RIGID_TOLERANCE`, 1e-3 1/s) - else a zero
+    shows as a growing mode (the issue's ``suspension_half_spacing = 600``
+    case: +2.3e-3 1/s, "unstable").
     """
+    from .stability import RIGID_TOLERANCE
+
     for quantity in guard_quantities(system):
         if not float(quantity.value) <= GUARD_ENTRY_LIMIT:
             refuse(system.scenario, quantity,
                    f"at most {GUARD_ENTRY_LIMIT:.2g} {quantity.unit} (beyond it the eigenvalue "
                    "guard cannot tell a growing mode of 1e-6 1/s from round-off)")
+    if (0, 0) in system.states:
+        V = "vehicle."
+        zeros = Implied("round-off of the free vehicle's rigid-body zero eigenvalues",
+                        free_flight_zeros(system.scenario.vehicle), "1/s",
+                        (V + "suspension_half_spacing", V + "suspension_stiffness",
+                         V + "suspension_damping", V + "body_mass", V + "body_roll_inertia",
+                         V + "axle_mass", V + "axle_roll_inertia"))
+        if not zeros.value <= 0.5 * RIGID_TOLERANCE:
+            refuse(system.scenario, zeros,
+                   f"at most {0.5 * RIGID_TOLERANCE:g} 1/s (half the modulus below which the "
+                   "eigenvalue guard recognises a rigid-body mode; above it a zero would "
+                   "show as a growing mode)")
 
 
 # ---------------------------------------------------------------------------
@@ -434,4 +534,5 @@ def name_value(name, value, allowed_names):
 
 __all__ = ["Implied", "implied_quantities", "check_implied_scales", "guard_quantities",
            "check_guard_precision", "check_finite_arrays", "flag", "plain_value", "name_value",
-           "furthest_input", "distance_from_paper", "SCALE_LIMIT", "GUARD_ENTRY_LIMIT"]
+           "furthest_input", "distance_from_paper", "SCALE_LIMIT", "RATIO_LIMIT",
+           "GUARD_ENTRY_LIMIT"]

@@ -418,13 +418,45 @@ def test_stability_of_an_overflowing_tyre_is_refused(capsys):
 
 
 def test_stability_beyond_the_guards_precision_is_refused(capsys):
-    """axle_mass = 1e-9: the tyre damping rate c_L mu = 1.2e14 1/s; the
-    eigenvalues' round-off (eps times that) is far above the growth tolerance."""
-    status = main(["stability", "--road", "galerkin", "--set", "axle_mass=1e-9"])
+    """axle_mass = 1e-5 kg: the tyre damping rate on the mass it drives, c_L mu,
+    is 1.2e10 1/s; the eigenvalues' round-off (eps times that) is far above
+    the growth tolerance. (At 1e-9 kg the mass ratio, 4e12, is refused first.)"""
+    status = main(["stability", "--road", "galerkin", "--set", "axle_mass=1e-5"])
     err = capsys.readouterr().err
     assert status == 2
-    assert "vehicle.axle_mass = 1e-09 is not allowed" in err
+    assert "vehicle.axle_mass = 1e-05 is not allowed" in err
     assert "eigenvalue guard cannot tell a growing mode" in err
+    status = main(["stability", "--road", "galerkin", "--set", "axle_mass=1e-9"])
+    assert status == 2 and "the mass ratio, largest (road modal mass" in capsys.readouterr().err
+
+
+def test_free_flight_zeros_beyond_the_guards_precision(capsys):
+    """suspension_half_spacing = 600 m: the free vehicle's rigid-body zeros come
+    out of LAPACK as 2.3e-3 1/s, above the guard's 1e-3 for a zero: "unstable"
+    on a rigid road (exit 4) before; now the spacing is named."""
+    status, _, err = run_cli(capsys, "--rigid-road", "--set", "suspension_half_spacing=600")
+    assert status == 2
+    assert "vehicle.suspension_half_spacing = 600.0 is not allowed" in err
+    assert "rigid-body zero eigenvalues is at most 0.0005 1/s" in err
+    # without separation the free state cannot be reached: nothing to refuse there
+    from galerkin.validation import check_guard_precision, free_flight_zeros
+    from galerkin.road_models import rigid_road
+    from galerkin.system import CoupledSystem
+    wide = paper_scenario().replace(suspension_half_spacing=600.0)
+    assert free_flight_zeros(wide.vehicle) > 1e-3 > 1e-6 > free_flight_zeros(Vehicle())
+    check_guard_precision(CoupledSystem(wide, rigid_road(), separation=False))
+
+
+def test_mass_and_stiffness_ratios(capsys):
+    """An axle of 6.6e12 kg on a road 0.005 m deep (modal mass 42 kg) made
+    LAPACK warn of an ill-conditioned matrix; a suspension spacing of 6e-10 m
+    a roll stiffness 1e-18 of the bounce stiffness. Both spread beyond 1e10."""
+    error = raises("vehicle.axle_mass", 6.6e12, paper_scenario().replace, axle_mass=6.6e12,
+                   height=0.005)
+    assert "mass ratio, largest (M_c) over smallest (road modal mass" in error.allowed
+    error = raises("vehicle.suspension_half_spacing", 6e-10, paper_scenario().replace,
+                   suspension_half_spacing=6e-10)
+    assert "stiffness ratio" in error.allowed and "(2 k_T c^2)" in error.allowed
 
 
 def test_implied_scales_message_names_the_quantity():
