@@ -340,7 +340,7 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 
 def main(argv=None):
-    """Entry point of the ``halfcar`` console script; returns the exit status (:data:`EXIT_CODES`)."""
+    """Entry point of the ``halfcar`` console script; returns the exit status (EXIT_CODES)."""
     from .output import termination_as_exception
 
     parser = build_parser()

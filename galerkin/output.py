@@ -582,7 +582,7 @@ def figure_size(filename, run_count):
 
 
 def write_figures(target, result, companion=None):
-    """PNG figures like the paper's Figs. 6-9 into an OutputSet or a directory; returns the paths."""
+    """PNG figures like the paper's Figs. 6-9 into an OutputSet or a directory; returns paths."""
     from matplotlib.figure import Figure
 
     runs = [result] + ([companion] if companion is not None else [])

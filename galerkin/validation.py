@@ -55,7 +55,7 @@ import numpy as np
 from .errors import NonFiniteResultError, ParameterError
 
 SCALE_LIMIT = 1e100
-"""Largest magnitude (SI units) of a derived scale; ``1 / SCALE_LIMIT`` the smallest non-zero one."""
+"""Largest magnitude (SI units) of a derived scale; its inverse is the smallest non-zero one."""
 
 RATIO_LIMIT = 1e10
 """Largest ratio of two masses, or of two stiffnesses, of the model: solves and
@@ -103,7 +103,10 @@ def _default(record, attr):
 
 
 def distance_from_paper(scenario, name):
-    """``|log10(value / paper's value)|`` of input ``name`` (``"section.field"``); inf if not finite."""
+    """``|log10(value / paper's value)|`` of input ``name`` (``"section.field"``).
+
+    inf for a non-finite value, 0 for zero (it cannot overflow a scale).
+    """
     section, attr = name.split(".", 1)
     record = getattr(scenario, section)
     value = getattr(record, attr)
@@ -197,6 +200,11 @@ def implied_quantities(scenario):
                     (V + "body_mass", V + "axle_mass", "run.gravity"), True),
             Implied("wheel diameter 2 r_w (contact lengths)", 2 * f(v.wheel_radius), "m",
                     (V + "wheel_radius",)),
+            Implied("contact patch width b_L (contact pressures)", f(v.wheel_width), "m",
+                    (V + "wheel_width",)),
+            # times enter products with every rate (dt * omega in the integrators)
+            Implied("run duration", f(run.duration), "s", ("run.duration",)),
+            Implied("output step", f(run.time_step), "s", ("run.time_step",)),
             Implied("static tyre deflection (M_b + M_c) g / (2 k_L)",
                     (m_b + m_c) * g / (2 * k_l), "m",
                     (V + "tyre_stiffness", V + "body_mass", V + "axle_mass", "run.gravity"),
@@ -405,7 +413,7 @@ def guard_quantities(system):
 
 
 def free_flight_zeros(vehicle):
-    """Largest modulus (1/s) of the four rigid-body zero eigenvalues of the free vehicle, as computed.
+    """Largest modulus (1/s) of the free vehicle's four rigid-body zero eigenvalues, as computed.
 
     With both wheels off the road the vehicle has two rigid motions (bounce
     and roll as a whole), each a double zero eigenvalue in a Jordan block;
@@ -525,7 +533,10 @@ def plain_value(value):
 
 
 def name_value(name, value, allowed_names):
-    """``value`` if it is one of the strings ``allowed_names``, else ParameterError (never TypeError)."""
+    """``value`` if it is one of the strings ``allowed_names``, else ParameterError.
+
+    Never TypeError: an unhashable value is refused like any other.
+    """
     value = plain_value(value)
     if not isinstance(value, str) or value not in allowed_names:
         raise ParameterError(name, value, "one of " + ", ".join(allowed_names))
