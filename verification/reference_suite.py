@@ -34,7 +34,6 @@ import numpy as np
 
 from galerkin import __version__, simulate
 from galerkin.errors import ParameterError
-from galerkin.output import write_text
 from galerkin.road_profile import WHEELS
 
 from .reference_cases import CASES
