@@ -146,7 +146,9 @@ def bump_durations(profile, duration):
     """
     if isinstance(profile, ParabolicBumps):
         out = {}
-        for side, (height, length), start in zip(("left", "right"), profile._bumps(),
+        bumps = ((profile.left_height, profile.left_length),
+                 (profile.right_height, profile.right_length))
+        for side, (height, length), start in zip(("left", "right"), bumps,
                                                  profile.start_positions):
             if height != 0.0 and start / profile.speed <= duration:
                 out[f"{side} bump"] = length / profile.speed

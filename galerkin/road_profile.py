@@ -40,6 +40,7 @@ d = +1 m) and its sentence "if d < 0 the left bump comes first".
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -446,9 +447,12 @@ class ParabolicBumps(RoadProfile):
               "offset": "finite", "start_time": "nonnegative",
               "speed": "positive"}
 
-    def __post_init__(self):
-        super().__post_init__()
-        object.__setattr__(self, "_sequence", self.as_features())
+    @functools.cached_property
+    def _sequence(self):
+        # built on first use, so that the scenario's checks of what the values
+        # imply (galerkin/validation.py) name a degenerate length before any
+        # arithmetic on it
+        return self.as_features()
 
     @classmethod
     def single_track(cls, side, height, length, start_time=0.5, speed=PAPER_SPEED):

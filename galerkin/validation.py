@@ -296,7 +296,9 @@ def _profile_quantities(profile, k_l, c_l):
     P = "profile."
     out = []
     starts = (speed * start + max(offset, 0.0), speed * start + max(-offset, 0.0))
-    for side, (height, length), begin in zip(("left", "right"), profile._bumps(), starts):
+    bumps = ((profile.left_height, profile.left_length),
+             (profile.right_height, profile.right_length))
+    for side, (height, length), begin in zip(("left", "right"), bumps, starts):
         if height == 0.0:
             continue
         height, length = abs(f(height)), f(length)
