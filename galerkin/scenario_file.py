@@ -53,7 +53,7 @@ from .road_profile import FEATURE_TYPES, TRACKS, FeatureSequence, FlatRoad, Para
 from .road_profile_iso import ISO8608Profile, ROAD_CLASSES, TRACK_MODES
 from .road_profile_measured import MeasuredProfile
 from .scenario import (PRESSURE_DISTRIBUTIONS, SCENARIOS, RoadBeam, RunControls, Scenario,
-                       Vehicle, named_scenario)
+                       Vehicle, named_scenario, patch_placement_error)
 
 PROFILE_KINDS = {cls.kind: cls for cls in (FlatRoad, ParabolicBumps, FeatureSequence,
                                            MeasuredProfile, ISO8608Profile)}
@@ -242,6 +242,13 @@ class _Reader:
         try:
             return Scenario(name=name, **sections)
         except ParameterError as error:
+            vehicle_table = data.get("vehicle") or {}
+            beam_table = data.get("road_beam") or {}
+            if error.name.startswith("vehicle.wheel_") and "length" in beam_table \
+                    and not {"wheel_half_track", "wheel_width"} & set(vehicle_table):
+                # the file moved the beam, not the wheels: name the beam length
+                error = patch_placement_error(sections["vehicle"], sections["road_beam"],
+                                              blame_beam=True) or error
             raise self.located(error) from None
 
     def table(self, value, name):

@@ -392,7 +392,8 @@ def test_partial_report_never_replaces_the_full_one(tmp_path, capsys, monkeypatc
     and left the other studies' files in place."""
     monkeypatch.chdir(tmp_path)
     status, out, _ = cli(capsys, "report", "--quiet")
-    assert status == 0 and out.startswith("8/8 checks passed; report: reports/")
+    count = len(report_module.STUDIES)  # one check per (fake) study
+    assert status == 0 and out.startswith(f"{count}/{count} checks passed; report: reports/")
     full = snapshot(tmp_path / "reports")
     assert verify_output_set(tmp_path / "reports") == []
 
@@ -411,7 +412,8 @@ def test_partial_report_never_replaces_the_full_one(tmp_path, capsys, monkeypatc
     status, out, err = cli(capsys, "report", "--quiet", "--only", "closed_form",
                            "--out", "reports")
     assert status == 2 and out == "" and fake_studies == []
-    assert "it holds a report with paper_example, invariance" in err
+    assert "it holds a report with paper_example, " in err
+    assert all(key in err for key in report_module.STUDIES if key != "closed_form")
     assert {k: v for k, v in snapshot(tmp_path / "reports").items()
             if not k.startswith("partial/")} == full
 

@@ -126,16 +126,17 @@ LIGHT_AXLE = paper_scenario().replace(duration=1.5, axle_mass=1, axle_roll_inert
 def test_simulate_stops_with_switch_limit_error(monkeypatch):
     monkeypatch.setattr(common, "MAX_SWITCHES", 50)
     with pytest.raises(SwitchLimitError, match="more than the limit of 50"):
-        simulate(LIGHT_AXLE, integrator="event-implicit")
+        # substeps=1 given (the resolution guard would choose 13), run although unresolved
+        simulate(LIGHT_AXLE, integrator="event-implicit", substeps=1, allow_unresolved=True)
 
 
 def test_cli_exits_3_on_switch_limit(monkeypatch):
-    monkeypatch.setattr(common, "MAX_SWITCHES", 50)
+    monkeypatch.setattr(common, "MAX_SWITCHES", 5)  # the exact run has 8 switches
     out, err = io.StringIO(), io.StringIO()
     with redirect_stdout(out), redirect_stderr(err):
-        status = main(["simulate", "--integrator", "event-implicit", "--quiet",
+        status = main(["simulate", "--quiet",
                        "--set", "run.duration=1.5", "--set", "axle_mass=1",
                        "--set", "axle_roll_inertia=1"])
     assert status == 3
-    assert "halfcar: error: 51 contact switches" in err.getvalue()
+    assert "halfcar: error: 6 contact switches" in err.getvalue()
     assert "Traceback" not in err.getvalue()
