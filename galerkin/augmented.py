@@ -11,8 +11,9 @@ autonomous:
 with ``(r_j'')' = 0``. :class:`AugmentedLayout` says where each part of
 ``z`` sits; :func:`augmented_matrix` builds ``A(s)``, :func:`first_order_matrix`
 its leading block ``[[0, I], [-M^-1 K(s), -M^-1 C(s)]]`` (the matrix whose
-eigenvalues decide stability), and :func:`verifying_rows` the rows ``c_j``
-with ``Qbar_j = c_j . z`` (Eq. 6). Used by the event integrator
+eigenvalues decide stability), :func:`verifying_rows` the rows ``c_j``
+with ``Qbar_j = c_j . z`` (Eq. 6), and :func:`observation_matrix` the rows
+giving what a recorder stores. Used by the event integrator
 (:mod:`galerkin.integrators.event`), the eigen-solvers
 (:mod:`galerkin.stability`) and the energy accounting (:mod:`galerkin.energy`).
 """
@@ -208,5 +209,41 @@ def verifying_rows(system):
     return rows
 
 
+def observation_matrix(system, matrix, columns):
+    """Rows ``O`` with ``O z`` = one row of a recorder's table (shape (width, dimension)).
+
+    Parameters
+    ----------
+    system : CoupledSystem
+    matrix : ndarray
+        ``A(s)`` of the contact state (:func:`augmented_matrix`): the
+        accelerations are rows of it.
+    columns : dict
+        Column name -> slice, as :attr:`galerkin.integrators.common.Recorder.columns`:
+        ``coordinates``, ``velocities``, ``accelerations`` (the first
+        ``stored`` coordinates), ``verifying`` (``Qbar_j``, N),
+        ``tyre_deflection`` (``dz_j = g_j . q + r_j``, m) and
+        ``road_deflection`` (the road rows of ``g_j`` on the road
+        coordinates, m).
+    """
+    layout = AugmentedLayout(system.size)
+    width = max(c.stop for c in columns.values())
+    rows = np.zeros((width, layout.dimension))
+    stored = columns["coordinates"].stop - columns["coordinates"].start
+    eye = np.eye(stored)
+    rows[columns["coordinates"], layout.positions.start:layout.positions.start + stored] = eye
+    rows[columns["velocities"], layout.velocities.start:layout.velocities.start + stored] = eye
+    rows[columns["accelerations"]] = matrix[layout.velocities][:stored]
+    rows[columns["verifying"]] = verifying_rows(system)
+    deflection = np.zeros((2, layout.dimension))
+    deflection[:, layout.positions] = system.tyre_gradient
+    for wheel in range(2):
+        deflection[wheel, layout.road_height(wheel)] = 1.0
+    rows[columns["tyre_deflection"]] = deflection
+    rows[columns["road_deflection"], 4:system.size] = system.reading_rows
+    return rows
+
+
 __all__ = ["AugmentedLayout", "ROAD_DATA_PER_WHEEL", "as_dense", "solve_with_mass",
-           "first_order_matrix", "augmented_matrix", "verifying_rows"]
+           "first_order_matrix", "augmented_matrix", "verifying_rows",
+           "observation_matrix"]

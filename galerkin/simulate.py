@@ -19,6 +19,7 @@ from .scenario import Scenario, paper_scenario
 from .stability import (UnstableDiscretisationError, UnstableDiscretisationWarning,
                         check_discretisation)
 from .static import static_state
+from .summary import SimulationSummary, SummaryRecorder, check_record
 from .system import CoupledSystem
 from .threads import single_threaded_blas
 
@@ -46,7 +47,7 @@ def integrator_option_names(integrator):
 
 def simulate(scenario=None, *, road="galerkin", integrator="event", separation=True,
              full_history=None, progress=False, tyre_reading="centre",
-             check_stability=True, allow_unstable=False, **options):
+             check_stability=True, allow_unstable=False, record="full", **options):
     """Simulate the half-car on the road from its static state.
 
     In the spirit of :func:`scipy.integrate.solve_ivp`: one call, a scenario
@@ -83,6 +84,14 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
     allow_unstable : bool
         Integrate an unstable discretisation anyway (for study), with an
         :class:`~galerkin.stability.UnstableDiscretisationWarning`.
+    record : {"full", "summary"}
+        ``"full"`` (default): the output histories, a :class:`SimulationResult`.
+        ``"summary"``: only the summary quantities, a
+        :class:`~galerkin.summary.SimulationSummary` (switches, separation
+        intervals, contact-loss times, peaks on the output grid). The event
+        integrator then forms no histories (its switch instants and peaks are
+        bit-identical to the full run's); the other integrators run in full
+        and reduce the result.
     **options
         The road model's options - for ``"galerkin"`` ``modes`` (``N``,
         default 5) and ``basis`` (``"odd"``, the paper's, or ``"full"``, the
@@ -93,7 +102,7 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
 
     Returns
     -------
-    SimulationResult
+    SimulationResult or SimulationSummary
         ``integrator["stability_check"]`` records the check.
 
     Raises
@@ -139,21 +148,26 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
                 + (f" or of road model {road!r} ({', '.join(sorted(road_option_names(road)))})"
                    if isinstance(road, str) else ""))
     stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
-    recorder = Recorder(system, full_history=full_history)
+    summary_only = check_record(record) == "summary"
+    recorder = SummaryRecorder(system) if summary_only and getattr(
+        stepper, "records_summary", False) else Recorder(system, full_history=full_history)
     # The integrators work with many small products; multithreaded BLAS only
     # adds overhead there (and slows them badly on a loaded machine).
     with single_threaded_blas():
         switches = stepper.run(recorder)
-    return SimulationResult(
+    settings = dict(stepper.settings(), requested=integrator, stability_check=check)
+    if isinstance(recorder, SummaryRecorder):
+        return recorder.summary(scenario, road_model, settings, initial, switches)
+    result = SimulationResult(
         scenario=scenario, road=road_model, separation=system.separation,
-        integrator=dict(stepper.settings(), requested=integrator, stability_check=check),
-        static=initial, times=recorder.times,
+        integrator=settings, static=initial, times=recorder.times,
         coordinates=recorder.coordinates, velocities=recorder.velocities,
         accelerations=recorder.accelerations, verifying_values=recorder.verifying,
         contact_states=recorder.state, road_deflection=recorder.road_deflection,
         tyre_deflection=recorder.tyre_deflection, switches=switches,
         separation_intervals=separation_intervals(switches, (1, 1), float(recorder.times[-1])),
     )
+    return SimulationSummary.from_result(result) if summary_only else result
 
 
 __all__ = ["simulate", "split_options", "integrator_option_names",

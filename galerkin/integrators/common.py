@@ -113,8 +113,11 @@ class Recorder:
 
     Integrators call :meth:`record` with the coordinates, rates and
     accelerations at grid indices (one sample or a block) and the contact
-    state that holds there. Verifying values are computed here from the
-    recorded state, so both integrators report them identically.
+    state that holds there; the verifying values and deflections are
+    computed here from the recorded state, so every integrator reports them
+    identically. An integrator that can evaluate linear functions of its
+    state cheaply (the event integrator) may instead write whole rows of
+    :attr:`table` (:meth:`table_rows`, :meth:`record_rows`).
 
     Parameters
     ----------
@@ -122,7 +125,22 @@ class Recorder:
     full_history : bool or None
         Keep every coordinate (True), only the vehicle's (False) or decide by
         size (None: full up to :data:`AUTO_FULL_HISTORY_SIZE` coordinates).
+
+    Attributes
+    ----------
+    table : ndarray, shape (K, width)
+        Every recorded float history, one row per output instant, columns as
+        :attr:`columns` says; ``coordinates``, ``velocities``,
+        ``accelerations`` (the first :attr:`stored` coordinates), ``verifying``,
+        ``tyre_deflection`` and ``road_deflection`` are views of it.
+    columns : dict
+        Name -> slice of the table's columns.
+    state : ndarray, shape (K, 2) of int8
+        The contact state holding at each instant.
     """
+
+    histories = True
+    """The integrator forms the output histories (a summary recorder has False)."""
 
     def __init__(self, system, full_history=None):
         self.system = system
@@ -132,16 +150,31 @@ class Recorder:
         if full_history is None:
             full_history = system.size <= AUTO_FULL_HISTORY_SIZE
         self.stored = system.size if full_history else 4
-        self.coordinates = np.zeros((count, self.stored))
-        self.velocities = np.zeros((count, self.stored))
-        self.accelerations = np.zeros((count, self.stored))
-        self.verifying = np.zeros((count, 2))
+        widths = {"coordinates": self.stored, "velocities": self.stored,
+                  "accelerations": self.stored, "verifying": 2, "tyre_deflection": 2,
+                  "road_deflection": 2}
+        self.columns, start = {}, 0
+        for name, width in widths.items():
+            self.columns[name] = slice(start, start + width)
+            start += width
+        self.table = np.zeros((count, start))
+        for name, columns in self.columns.items():
+            setattr(self, name, self.table[:, columns])
         self.state = np.zeros((count, 2), dtype=np.int8)
-        self.road_deflection = np.zeros((count, 2))
-        self.tyre_deflection = np.zeros((count, 2))
         self.filled = 0
-        self._road = system.scenario.profile.samples(self.times)  # (2, 3, count)
+        self._road = None
         self._buffer = []
+
+    @property
+    def width(self):
+        """Columns of :attr:`table`."""
+        return self.table.shape[1]
+
+    def _road_samples(self, rows):
+        """Road heights and rates under the wheels at output ``rows``: (2, 3, k)."""
+        if self._road is None:
+            self._road = self.system.scenario.profile.samples(self.times)  # (2, 3, K)
+        return self._road[:, :, rows]
 
     def append(self, index, coordinates, velocities, accelerations, state):
         """Buffer one sample; samples reach :meth:`record` in vectorised chunks.
@@ -163,6 +196,19 @@ class Recorder:
                         np.array([item[2] for item in rows]),
                         np.array([item[3] for item in rows]), state)
 
+    @staticmethod
+    def _rows(index):
+        """Table rows of ``index``: a slice (consecutive samples copy fastest) or an int array."""
+        return index if isinstance(index, slice) else np.atleast_1d(
+            np.asarray(index, dtype=np.intp))
+
+    def _mark(self, rows, state):
+        """Store the contact state at ``rows`` and advance :attr:`filled`."""
+        self.state[rows] = np.asarray(state, dtype=np.int8)
+        last = (range(self.times.size)[rows][-1] if isinstance(rows, slice)
+                else int(rows.max()))
+        self.filled = max(self.filled, last + 1)
+
     def record(self, index, coordinates, velocities, accelerations, state):
         """Store samples at grid ``index`` (int or slice/array of ints).
 
@@ -171,11 +217,9 @@ class Recorder:
         q = np.atleast_2d(coordinates)
         v = np.atleast_2d(velocities)
         a = np.atleast_2d(accelerations)
-        # a slice (consecutive samples) copies fastest; other indices as arrays
-        rows = index if isinstance(index, slice) else np.atleast_1d(
-            np.asarray(index, dtype=np.intp))
+        rows = self._rows(index)
         system = self.system
-        road = self._road[:, :, rows]
+        road = self._road_samples(rows)
         deflection = q @ system.tyre_gradient.T + road[:, 0].T
         rate = v @ system.tyre_gradient.T + road[:, 1].T
         self.coordinates[rows] = q[:, :self.stored]
@@ -185,10 +229,23 @@ class Recorder:
         self.verifying[rows] = verifying_value(system.tyre_stiffness,
                                                system.tyre_damping, deflection, rate)
         self.road_deflection[rows] = q[:, 4:] @ system.reading_rows.T  # as the tyre reads it
-        self.state[rows] = np.asarray(state, dtype=np.int8)
-        last = (range(self.times.size)[rows][-1] if isinstance(rows, slice)
-                else int(rows.max()))
-        self.filled = max(self.filled, last + 1)
+        self._mark(rows, state)
+
+    def table_rows(self, start, count):
+        """The (contiguous) rows ``start .. start + count - 1`` of :attr:`table`, to be
+        filled in place; then call :meth:`record_rows` with ``values=None``."""
+        return self.table[start:start + count]
+
+    def record_rows(self, index, values, state):
+        """Store whole :attr:`table` rows at grid ``index``.
+
+        ``values`` has shape (width,) or (k, width), columns as :attr:`columns`
+        (None: the rows were filled in place through :meth:`table_rows`).
+        """
+        rows = self._rows(index)
+        if values is not None:
+            self.table[rows] = values
+        self._mark(rows, state)
 
 
 class Progress:

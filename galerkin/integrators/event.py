@@ -12,15 +12,22 @@ So ``z(t + tau) = expm(A(s) tau) z(t)`` exactly (up to
 round-off in the matrix exponential, which, unlike an eigendecomposition,
 is unaffected by the rigid-body Jordan blocks of the state (0, 0)).
 
-Stepping: the propagator of one internal step ``h = dt / substeps`` and its
-powers are computed once per contact state, and blocks of steps are taken
-with one matrix product. ``substeps`` is chosen so that ``omega_max h <=
-pi / 4`` (``omega_max``: the largest eigenvalue modulus of the system), so
-that a brief excursion of a verifying value cannot hide between two samples.
+Stepping: the internal step is ``h = dt / substeps``; ``substeps`` is chosen
+so that ``omega_max h <= pi / 4`` (``omega_max``: the largest eigenvalue
+modulus of the system), so that a brief excursion of a verifying value
+cannot hide between two samples. The integrator advances in chunks of up
+to :data:`MAX_CHUNK` internal steps (fewer after a switch, growing again),
+each evaluated in a few matrix products by a propagator of the contact
+state (:mod:`galerkin.integrators.propagators`): first the *skeleton* -
+the verifying values ``Qbar_j``, their exact rates and the body
+acceleration at every internal step - on which the switches are detected;
+then, for a full run, the states at the output instants up to the first
+switch. A summary-only run (``record="summary"``) skips the second part,
+and its switch instants are bit-identical to the full run's.
 
-Switch detection: on each step the verifying values ``Qbar_j`` and their
-exact rates are known at both ends; a switch is flagged if the end value has
-the triggering sign, or if the cubic Hermite interpolant dips across zero and
+Switch detection: on each step the verifying values and their exact rates
+are known at both ends; a switch is flagged if the end value has the
+triggering sign, or if the cubic Hermite interpolant dips across zero and
 the exact solution confirms it (the rules shared with ``event-implicit``:
 :mod:`galerkin.integrators.switching`). The instant is then found by Brent's
 method on the exact solution, to about 1e-15 s.
@@ -28,6 +35,12 @@ method on the exact solution, to about 1e-15 s.
 Road-slope jumps are stepped to exactly; there the road data are reset from
 the profile and any wheel whose verifying value jumped across zero switches
 at that instant.
+
+Recorded values: the verifying values and the body acceleration at the
+output instants are the skeleton's (``R P^i`` applied to a block start),
+the other coordinates, rates and accelerations are formed from the output
+states; the two agree to round-off, and a summary run reports the same
+peaks as the full run, bit for bit.
 
 Chattering (a wheel switching more than ``CHATTER_COUNT`` times within
 ``CHATTER_WINDOW`` s, which needs ``Qbar = 0`` and ``dQbar/dt = 0`` together)
@@ -42,17 +55,25 @@ import numpy as np
 import scipy.linalg as la
 from scipy.optimize import brentq
 
-from ..augmented import AugmentedLayout, augmented_matrix, verifying_rows
+from ..augmented import AugmentedLayout, augmented_matrix, observation_matrix, verifying_rows
 from ..errors import ParameterError
 from .base import Integrator
 from .common import ContactTracker, Progress
-from .switching import StepEnds, earliest_switch, hermite_dips
+from .propagators import DensePropagator, StepSolution
+from .switching import StepEnds, earliest_switch, hermite_minimum, may_dip
 
 MAX_SUBSTEPS = 256
-BLOCK_FLOATS = 4_000_000  # memory budget of the stacked propagator powers
-MAX_BLOCK = 512  # steps per block
-POWERS_FLOPS = 20_000_000
+MIN_CHUNK = 256
+"""Internal steps of the first chunk after a switch (the chunk doubles after each
+chunk without one, up to :data:`MAX_CHUNK`)."""
+MAX_CHUNK = 65536
+"""Most internal steps evaluated at once (bounds the work wasted past a switch)."""
 ROOT_RTOL = 4.0 * np.finfo(float).eps
+PROPAGATIONS = ("auto", "expm")
+"""Values of the ``propagation`` option (:mod:`galerkin.integrators.propagators`)."""
+
+VALUES, RATES, BODY = slice(0, 2), slice(2, 4), 4
+"""Detection rows ``R``: ``Qbar_j`` (N), ``dQbar_j/dt`` (N/s), body acceleration (m/s^2)."""
 
 
 class EventExact(Integrator):
@@ -62,16 +83,25 @@ class EventExact(Integrator):
     ----------
     substeps : int or None
         Internal steps per output step; ``None`` chooses from ``omega_max``.
+    propagation : {"auto", "expm"}
+        How the exact solution is formed (:mod:`galerkin.integrators.propagators`):
+        ``"expm"``, powers of the matrix exponential of one internal step;
+        ``"auto"`` chooses.
     """
 
     name = "event"
+    records_summary = True
+    """Runs with a :class:`~galerkin.summary.SummaryRecorder` (no histories)."""
 
-    def __init__(self, system, initial, progress=False, substeps=None):
+    def __init__(self, system, initial, progress=False, substeps=None, propagation="auto"):
         super().__init__(system, initial, progress)
+        if propagation not in PROPAGATIONS:
+            raise ParameterError("propagation", propagation, "one of " + ", ".join(PROPAGATIONS))
         self.layout = AugmentedLayout(system.size)
         self.m = self.layout.dimension
         self.dt = system.scenario.run.time_step
         self._matrices = {}
+        self._propagators = {}
         self._verify_rows = verifying_rows(system)  # Qbar_j = c_j . z
         self.omega_max = self._largest_rate()
         if substeps is None:
@@ -82,21 +112,27 @@ class EventExact(Integrator):
             raise ParameterError("substeps", substeps, "an integer from 1 to 100000")
         self.substeps = int(substeps)
         self.h = self.dt / self.substeps
+        self.propagation = "expm"
         self._tolerance = 1e-9 * max(float(np.max(np.abs(initial.tyre_forces))), 1.0)
+        self._chunk = MAX_CHUNK
 
     def settings(self):
         return {"integrator": self.name, "output_step_s": self.dt,
                 "substeps": self.substeps, "internal_step_s": self.h,
                 "omega_max_rad_s": self.omega_max,
-                "root_finding": "Brent on the exact solution, rtol 4 eps"}
+                "root_finding": "Brent on the exact solution, rtol 4 eps",
+                "propagation": self.propagation}
 
     # -- the augmented linear system ------------------------------------
     def _system_matrix(self, state):
-        """``A(s)`` and ``c A(s)`` for contact state ``s`` (cached)."""
+        """``A(s)``, ``c A(s)`` and the detection rows ``R`` for contact state ``s`` (cached)."""
         if state in self._matrices:
             return self._matrices[state]
         matrix = augmented_matrix(self.system, state)
-        entry = {"A": matrix, "rate_rows": self._verify_rows @ matrix}
+        rate_rows = self._verify_rows @ matrix
+        body = matrix[self.layout.velocities.start]  # u_b'' = A[u_b'] . z
+        entry = {"A": matrix, "rate_rows": rate_rows,
+                 "rows": np.vstack([self._verify_rows, rate_rows, body[None, :]])}
         self._matrices[state] = entry
         return entry
 
@@ -109,36 +145,31 @@ class EventExact(Integrator):
             largest = max(largest, float(np.max(np.abs(la.eigvals(dynamic)))))
         return largest
 
-    def _block(self, state):
-        """Stacked powers ``[Phi, Phi^2, .., Phi^B]`` of the internal step."""
-        entry = self._system_matrix(state)
-        if "powers" not in entry:
-            phi = la.expm(entry["A"] * self.h)
-            # the powers cost count * m^3 flops per contact state: keep that
-            # near POWERS_FLOPS, so that large systems step one at a time
-            count = int(max(1, min(MAX_BLOCK, BLOCK_FLOATS // (self.m * self.m),
-                                   POWERS_FLOPS // self.m**3)))
-            powers = np.empty((count, self.m, self.m))
-            powers[0] = phi
-            filled = 1
-            while filled < count:  # doubling: [P^(k+1) .. P^(2k)] = P^k [P^1 .. P^k]
-                take = min(filled, count - filled)
-                powers[filled:filled + take] = powers[filled - 1] @ powers[:take]
-                filled += take
-            entry["phi"] = phi
-            entry["powers"] = powers.reshape(count * self.m, self.m)
-            entry["count"] = count
-        return entry
+    def _propagator(self, state):
+        """The propagator of contact state ``state`` (cached)."""
+        if state not in self._propagators:
+            entry = self._system_matrix(state)
+            observation = self._observation(state) if self._histories else None
+            self._propagators[state] = DensePropagator(entry["A"], self.h, entry["rows"],
+                                                       self.substeps, observation)
+        return self._propagators[state]
+
+    def _rows(self, z):
+        """Detection rows ``R z`` in the current state: values, rates, body acceleration."""
+        return self._system_matrix(self.tracker.state)["rows"] @ z
 
     def _propagate(self, state, z, tau):
-        return la.expm(self._system_matrix(state)["A"] * tau) @ z
+        return self._propagator(state).propagate(z, tau)
 
     # -- the main loop -----------------------------------------------------
     def run(self, recorder):
         system, m, h = self.system, self.m, self.h
         profile = system.scenario.profile
         sub = self.substeps
-        last = (recorder.times.size - 1) * sub  # internal index of the end
+        self._histories = getattr(recorder, "histories", True)
+        self._columns = recorder.columns if self._histories else None
+        self._propagators = {}  # their observation rows belong to this recorder
+        last = (system.scenario.run.sample_count - 1) * sub  # internal index of the end
         end_time = last * h
         kinks = [t for t in profile.kink_times() if t < end_time * (1 + 1e-15)]
         z = np.zeros(m)
@@ -161,7 +192,7 @@ class EventExact(Integrator):
                     limit = round(kink_index) if kink_on_grid else math.floor(kink_index)
                     steps_free = min(steps_free, limit - k - (1 if kink_on_grid else 0))
                 if steps_free >= 1:
-                    z, k, t, on_grid = self._advance_block(recorder, z, k, steps_free)
+                    z, k, t, on_grid = self._advance_chunk(recorder, z, k, steps_free)
                     progress.update(k)
                     continue
             # single (possibly partial) step to the next grid point or kink
@@ -192,32 +223,29 @@ class EventExact(Integrator):
         progress.close()
         return self.tracker.switches
 
-    def _advance_block(self, recorder, z, k, steps_free):
-        """Take up to ``steps_free`` internal steps from grid index ``k``."""
-        entry = self._block(self.tracker.state)
-        count = min(entry["count"], steps_free)
-        block = (entry["powers"][:count * self.m] @ z).reshape(count, self.m)
-        trigger = self._first_trigger(z, block)
-        accepted = count if trigger is None else trigger
-        if accepted:
-            indices = k + np.arange(1, accepted + 1)
-            on_output = np.flatnonzero(indices % self.substeps == 0)
-            if on_output.size:
-                # output instants of a block are consecutive: record a slice
-                first = int(indices[on_output[0]]) // self.substeps
-                self._record(recorder, slice(first, first + on_output.size),
-                             block[on_output])
+    def _advance_chunk(self, recorder, z, k, steps_free):
+        """Take up to ``steps_free`` internal steps from grid index ``k``, up to a switch."""
+        propagator = self._propagator(self.tracker.state)
+        steps = min(steps_free, self._chunk)
+        starts = propagator.block_starts(z, -(-steps // propagator.block))
+        ends = propagator.row_values(starts, first=self._rows(z))[:, :steps + 1]
+        values = ends[:, 1:]  # R z at steps 1 .. steps (ends: from step 0)
+        trigger = self._first_trigger(ends, self.h, lambda i: propagator.state_at(starts, i))
+        accepted = steps if trigger is None else trigger
+        self._record_chunk(recorder, propagator, starts, k, accepted, values)
         if trigger is None:
-            k += count
-            return block[-1], k, k * self.h, True
-        start = z if trigger == 0 else block[trigger - 1]
+            self._chunk = min(MAX_CHUNK, 2 * self._chunk)
+            k += steps
+            return propagator.state_at(starts, steps), k, k * self.h, True
+        self._chunk = min(MAX_CHUNK, max(MIN_CHUNK, 2 * trigger))
+        start = propagator.state_at(starts, trigger)
         k += trigger
         t = k * self.h
-        located = self._locate(start, block[trigger], self.h)
+        located = self._locate(start, ends[:, trigger], ends[:, trigger + 1], self.h)
         if located is None:  # pragma: no cover - _first_trigger confirmed it
             raise RuntimeError(f"internal error: switch at t = {t:.12g} s not located")
         theta, wheel = located
-        z_root = self._propagate(self.tracker.state, start, theta) if theta > 0 else start
+        z_root = propagator.propagate(start, theta) if theta > 0 else start
         self._switch(t + theta, wheel, z_root)
         t, k, on_grid = self._snap(recorder, z_root, t + theta, k)
         return z_root, k, t, on_grid
@@ -243,61 +271,89 @@ class EventExact(Integrator):
         """Verifying values signed so that a negative value triggers a switch."""
         return values * self.tracker.sign
 
-    def _first_trigger(self, z, block, span=None):
-        """Index of the first step in ``block`` (from ``z``) that holds a switch.
+    def _first_trigger(self, ends, span, state_at):
+        """Index ``i`` of the first step (from point ``i`` to ``i + 1``) that holds a switch.
 
-        A step holds a switch when a signed verifying value ends negative, or
-        when its cubic Hermite interpolant dips below zero and the exact
-        solution at the dip confirms it.
+        ``ends`` (shape (5, K + 1)) holds the detection rows ``R z`` at the
+        points; ``state_at(i)`` gives the state at point ``i``. A step holds
+        a switch when a signed verifying value ends negative, or when its
+        cubic Hermite interpolant dips below zero and the exact solution at
+        the dip confirms it.
         """
         if not self.system.separation:
             return None
-        span = self.h if span is None else span
-        entry = self._system_matrix(self.tracker.state)
-        points = np.vstack([z, block])
-        f = self._signed(points @ self._verify_rows.T)
-        d = self._signed(points @ entry["rate_rows"].T)
-        steps = StepEnds(f[:-1], d[:-1], f[1:], d[1:], span)
-        ends = steps.ends_negative()
-        dips = hermite_dips(steps) & ~ends
-        for i in np.flatnonzero((ends | dips).any(axis=1)):
-            if ends[i].any():
-                return int(i)
-            step = StepEnds(f[i], d[i], f[i + 1], d[i + 1], span)
-            for j in np.flatnonzero(dips[i]):
-                if self._confirmed_dip(points[i], step, j) is not None:
-                    return int(i)
-        return None
+        sign = self.tracker.sign
+        last = ends.shape[1] - 1  # the first step whose end is negative, or the last step
+        negative = False
+        for j in range(2):
+            # signed values f = sign Qbar: compare the raw rows instead of forming f
+            ending = np.flatnonzero(ends[j, 1:last + 1] < 0.0 if sign[j] > 0
+                                    else ends[j, 1:last + 1] > 0.0)
+            if ending.size:
+                last, negative = int(ending[0]), True
+        # only steps before the first negative end can hold an earlier switch
+        dips = []
+        for j in range(2):
+            rate = ends[RATES.start + j, :last + 1]
+            falling, rising = (rate[:-1] < 0.0, rate[1:] > 0.0) if sign[j] > 0 \
+                else (rate[:-1] > 0.0, rate[1:] < 0.0)
+            steps = np.flatnonzero(falling & rising)  # f falls at the start, rises at the end
+            if steps.size:
+                f0, f1 = sign[j] * ends[j, steps], sign[j] * ends[j, steps + 1]
+                d0, d1 = sign[j] * rate[steps], sign[j] * rate[steps + 1]
+                # the interpolant stays above min(f0, f1) - 4/27 span (|d0| + |d1|) (the
+                # Hermite basis functions of the rates are at most 4/27 in modulus): a
+                # cheap necessary condition for a dip, before the exact minimum
+                near = may_dip(f0, d0, f1, d1) & (
+                    np.minimum(f0, f1) < (4.0 / 27.0) * span * (np.abs(d0) + np.abs(d1)))
+                if near.any():
+                    _, lowest = hermite_minimum(f0[near], d0[near], f1[near], d1[near], span)
+                    dips.extend((int(i), j) for i in steps[near][lowest < 0.0])
+        for i in sorted({i for i, _ in dips}):
+            f, d = ends[VALUES, i:i + 2] * sign[:, None], ends[RATES, i:i + 2] * sign[:, None]
+            step = StepEnds(f[:, 0], d[:, 0], f[:, 1], d[:, 1], span)
+            solution = self._step_solution(state_at(i), span, ends[VALUES, i + 1])
+            for j in sorted(j for k, j in dips if k == i):
+                if self._confirmed_dip(solution, step, j) is not None:
+                    return i
+        return last if negative else None
 
-    def _confirmed_dip(self, z, step, wheel):
-        """Time in the step (from ``z``, :class:`StepEnds` ``step``) where the exact
-        signed value of ``wheel`` is negative at the Hermite interpolant's minimum,
-        or None."""
+    def _step_solution(self, z, span, end):
+        """``Qbar_j`` on the step of ``span`` s from ``z`` (``end``: their exact end values)."""
+        return StepSolution(self._propagator(self.tracker.state), z, span, end)
+
+    def _confirmed_dip(self, solution, step, wheel):
+        """Time in the step (:class:`StepSolution` ``solution``, :class:`StepEnds`
+        ``step``) where the exact signed value of ``wheel`` is negative at the
+        Hermite interpolant's minimum, or None."""
         u, value = step.hermite_minimum(wheel)
         u = float(u)
         if not (value < 0.0 and 0.0 < u < 1.0):
             return None
         theta = u * step.span
-        exact = self._signed(self._verify_rows @ self._propagate(self.tracker.state, z, theta))
-        return theta if exact[wheel] < 0.0 else None
+        exact = solution.value(theta, wheel) * self.tracker.sign[wheel]
+        return theta if exact < 0.0 else None
 
-    def _locate(self, z, z_end, span):
-        """Earliest switch in ``[0, span]`` from ``z``: ``(theta, wheel)``, or None."""
-        entry = self._system_matrix(self.tracker.state)
-        step = StepEnds.signed((self._verify_rows @ z, entry["rate_rows"] @ z),
-                               (self._verify_rows @ z_end, entry["rate_rows"] @ z_end),
+    def _locate(self, z, start, end, span):
+        """Earliest switch in ``[0, span]`` from ``z``: ``(theta, wheel)``, or None.
+
+        ``start`` and ``end``: the detection rows ``R z`` at the step's ends.
+        """
+        step = StepEnds.signed((start[VALUES], start[RATES]), (end[VALUES], end[RATES]),
                                self.tracker.sign, span)
+        solution = self._step_solution(z, span, end[VALUES])
 
         def locate(wheel):
             """Brent's method on the exact solution, bracketed by the step end or
             the confirmed dip."""
+            sign = float(self.tracker.sign[wheel])
+
             def signed(theta):
-                return self._signed(self._verify_rows @ self._propagate(
-                    self.tracker.state, z, theta))[wheel]
+                return sign * solution.value(theta, wheel)
             if step.end_value[wheel] < 0.0:
                 hi = span
             elif step.start_value[wheel] >= 0.0:
-                hi = self._confirmed_dip(z, step, wheel)
+                hi = self._confirmed_dip(solution, step, wheel)
             else:
                 hi = None
             if hi is None:
@@ -320,9 +376,10 @@ class EventExact(Integrator):
 
     def _first_switch(self, z, z_end, span):
         """``(theta, wheel)`` of the first switch in a single step, or None."""
-        if self._first_trigger(z, z_end[None, :], span) is None:
+        ends = np.column_stack([self._rows(z), self._rows(z_end)])
+        if self._first_trigger(ends, span, lambda i: z) is None:
             return None
-        return self._locate(z, z_end, span)
+        return self._locate(z, ends[:, 0], ends[:, 1], span)
 
     # -- state changes ------------------------------------------------------
     def _switch(self, t, wheel, z):
@@ -340,12 +397,49 @@ class EventExact(Integrator):
             self._tolerance,
             rates_for_state=lambda state: self._system_matrix(state)["rate_rows"] @ z)
 
-    def _record(self, recorder, index, z):
-        points = np.atleast_2d(z)
-        layout = self.layout
-        # only the acceleration rows of z' = A z are needed
-        accelerations = points @ self._system_matrix(self.tracker.state)["A"][
-            layout.velocities].T
-        recorder.record(index, points[:, layout.positions], points[:, layout.velocities],
-                        accelerations, self.tracker.state)
+    # -- recording ----------------------------------------------------------
+    def _observation(self, state):
+        """Rows ``O`` of the recorder's table for contact state ``state`` (cached)."""
+        entry = self._system_matrix(state)
+        if "observation" not in entry:
+            entry["observation"] = observation_matrix(self.system, entry["A"], self._columns)
+        return entry["observation"]
 
+    def _detected_columns(self, rows, detected):
+        """Put the skeleton's verifying values and body acceleration into table ``rows``.
+
+        So that a summary run (which has only the skeleton) reports the
+        same peaks as the full run, bit for bit.
+        """
+        rows[:, self._columns["verifying"]] = detected[VALUES].T
+        rows[:, self._columns["accelerations"].start] = detected[BODY]
+
+    def _record(self, recorder, index, z):
+        """Record the single state ``z`` at output ``index``."""
+        detected = self._rows(z)[:, None]
+        state = self.tracker.state
+        if not self._histories:
+            recorder.record_detected(index, detected[VALUES].T, detected[BODY], state)
+            return
+        row = (self._observation(state) @ z)[None, :]
+        self._detected_columns(row, detected)
+        recorder.record_rows(index, row, state)
+
+    def _record_chunk(self, recorder, propagator, starts, k, accepted, values):
+        """Record the output instants among internal steps ``k + 1 .. k + accepted``."""
+        sub = self.substeps
+        first = sub - k % sub  # offset of the first output instant after k
+        if first > accepted:
+            return
+        count = (accepted - first) // sub + 1
+        index = (k + first) // sub
+        detected = values[:, first - 1::sub][:, :count]
+        state = self.tracker.state
+        if not self._histories:
+            recorder.record_detected(slice(index, index + count), detected[VALUES].T,
+                                     detected[BODY], state)
+            return
+        rows = recorder.table_rows(index, count)
+        propagator.output_values(starts, first, rows)
+        self._detected_columns(rows, detected)
+        recorder.record_rows(slice(index, index + count), None, state)

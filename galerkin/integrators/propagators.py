@@ -1,0 +1,284 @@
+"""Exact propagation of ``z' = A(s) z`` on the event integrator's internal grid.
+
+One propagator per contact state. The event integrator
+(:mod:`galerkin.integrators.event`) advances in *chunks* of internal steps
+``h`` and works on a *skeleton* of each chunk: the states at the starts of
+blocks of ``block`` steps, and the *detection rows* ``R`` (the verifying
+values, their rates and the body acceleration: ``R z``) at every internal
+step. The states at the output instants are formed from the skeleton only
+when histories are recorded. So a summary-only run (``record="summary"``)
+propagates only what switch detection needs, and a full run detects its
+switches on the very same numbers: the switch instants of both are
+bit-identical.
+
+:class:`DensePropagator`
+    ``P = expm(A h)`` and its powers: exact to round-off for any ``A``
+    (the rigid-body Jordan blocks of a wheel off the road included).
+
+Cost per internal step: ``rows * m`` multiply-adds for the detection rows
+(``m``: the augmented dimension) plus ``m^2 / block`` for the block starts;
+per recorded output another ``m^2``. All of it in a few matrix products per
+chunk, so the Python work per chunk, not per step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as la
+
+BLOCK_TARGET = 64
+"""Internal steps per block, rounded up to a multiple of the substeps."""
+SERIES_TERMS = 80
+"""Most Taylor terms of a step's solution (:meth:`DensePropagator.series`)."""
+SERIES_TOLERANCE = 1e-12
+"""Relative agreement of the series' end value with the exact one (:class:`StepSolution`)."""
+
+
+class DensePropagator:
+    """Powers of ``P = expm(A h)`` for one contact state.
+
+    Parameters
+    ----------
+    matrix : ndarray, shape (m, m)
+        ``A(s)`` of the augmented system (:func:`galerkin.augmented.augmented_matrix`).
+    step : float
+        Internal step ``h``, s.
+    rows : ndarray, shape (r, m)
+        Detection rows ``R``: what is evaluated at every internal step.
+    stride : int
+        Internal steps between two output instants (the substeps); the
+        block length is a multiple of it, so that every block holds the
+        outputs at the same offsets.
+    observation : ndarray, shape (w, m), optional
+        Observation rows ``O``: what is recorded at the output instants
+        (the recorder's table row, :func:`galerkin.augmented.observation_matrix`).
+    """
+
+    def __init__(self, matrix, step, rows, stride=1, observation=None):
+        self.matrix = matrix
+        self.step = step
+        self.rows = rows
+        self.observation = observation
+        self.stride = int(stride)
+        self.block = self.stride * -(-BLOCK_TARGET // self.stride)
+        self.dimension = matrix.shape[0]
+        self._squares = [la.expm(matrix * step)]  # P^(2^l)
+        self._block_powers = []                     # (P^block)^(2^l), transposed
+        self._row_stack = None
+        self._output_stacks = {}
+
+    @property
+    def phi(self):
+        """``P = expm(A h)``."""
+        return self._squares[0]
+
+    # -- powers ---------------------------------------------------------------
+    def _square(self, level):
+        """``P^(2^level)`` (cached)."""
+        while len(self._squares) <= level:
+            self._squares.append(self._squares[-1] @ self._squares[-1])
+        return self._squares[level]
+
+    def power(self, steps):
+        """``P^steps`` as a matrix (binary powers)."""
+        result = np.eye(self.dimension)
+        for level in range(int(steps).bit_length()):
+            if steps >> level & 1:
+                result = self._square(level) @ result
+        return result
+
+    def advance(self, z, steps):
+        """State ``steps`` internal steps after ``z`` (``z`` shape (m,))."""
+        for level in range(int(steps).bit_length()):
+            if steps >> level & 1:
+                z = self._square(level) @ z
+        return z
+
+    def _block_power_transposed(self, level):
+        """``(P^(block 2^level))^T`` (cached)."""
+        if not self._block_powers:
+            self._block_powers.append(self.power(self.block).T.copy())
+        while len(self._block_powers) <= level:
+            last = self._block_powers[-1]
+            self._block_powers.append(last @ last)  # (X^T)^2 = (X^2)^T
+        return self._block_powers[level]
+
+    # -- the skeleton of a chunk ---------------------------------------------
+    def block_starts(self, z, count):
+        """States at internal steps ``0, block, 2 block, ..`` from ``z``: shape (count, m).
+
+        By doubling: ``S[2^l : 2^(l+1)] = S[:2^l] (P^(block 2^l))^T``.
+        """
+        starts = np.empty((count, self.dimension))
+        starts[0] = z
+        filled, level = 1, 0
+        while filled < count:
+            take = min(filled, count - filled)
+            np.matmul(starts[:take], self._block_power_transposed(level),
+                      out=starts[filled:filled + take])
+            filled += take
+            level += 1
+        return starts
+
+    def _row_powers(self, rows, first, stride, count):
+        """``[rows P^first, rows P^(first + stride), ..]``: ``count`` of them, shape (count, r, m).
+
+        By doubling: ``X[2^l : 2^(l+1)] = X[:2^l] P^(stride 2^l)``.
+        """
+        stack = np.empty((count, rows.shape[0], self.dimension))
+        stack[0] = rows @ self.power(first)
+        step_power = self.power(stride)
+        filled = 1
+        while filled < count:
+            take = min(filled, count - filled)
+            np.matmul(stack[:take], step_power, out=stack[filled:filled + take])
+            filled += take
+            step_power = step_power @ step_power
+        return stack
+
+    def _rows_transposed(self):
+        """``R P^i`` (``i = 1 .. block``) as one (m, r * block) matrix, row-major in
+        ``(r, i)`` (cached)."""
+        if self._row_stack is None:
+            stack = self._row_powers(self.rows, 1, 1, self.block)  # (block, r, m)
+            self._row_stack = np.ascontiguousarray(
+                stack.transpose(1, 0, 2).reshape(-1, self.dimension).T)
+        return self._row_stack
+
+    def row_values(self, starts, first=None):
+        """``R z`` at internal steps ``1 .. count * block`` after ``starts[0]``: (r, count * block).
+
+        One row per detection row, contiguous (the detection works along them).
+        With ``first`` (shape (r,)), the rows start with it (the values at
+        step 0): shape (r, 1 + count * block).
+        """
+        count, r = starts.shape[0], self.rows.shape[0]
+        lead = 0 if first is None else 1
+        values = np.empty((r, lead + count * self.block))
+        if lead:
+            values[:, 0] = first
+        products = (starts @ self._rows_transposed()).reshape(count, r, self.block)
+        values[:, lead:].reshape(r, count, self.block)[...] = products.transpose(1, 0, 2)
+        return values
+
+    def state_at(self, starts, steps):
+        """State ``steps`` internal steps after ``starts[0]`` (``0 <= steps <= count * block``)."""
+        j = min(steps // self.block, starts.shape[0] - 1)
+        return self.advance(starts[j], steps - j * self.block)
+
+    def _outputs_transposed(self, first):
+        """``[O P^first, O P^(first + stride), ..]^T`` up to ``P^block``: (m, per * w) (cached)."""
+        if first not in self._output_stacks:
+            count = len(range(first, self.block + 1, self.stride))
+            stack = self._row_powers(self.observation, first, self.stride, count)
+            self._output_stacks[first] = np.ascontiguousarray(
+                stack.reshape(-1, self.dimension).T)
+        return self._output_stacks[first]
+
+    def output_values(self, starts, first, out):
+        """Observations ``O z`` at internal steps ``first, first + stride, ..``, in place.
+
+        Parameters
+        ----------
+        starts : ndarray, shape (count, m)
+            :meth:`block_starts` of the chunk.
+        first : int
+            Offset of the first output instant, ``1 .. stride``.
+        out : ndarray, shape (k, w)
+            C-contiguous; filled with the first ``k`` output instants.
+        """
+        stack = self._outputs_transposed(first)
+        width = self.observation.shape[0]
+        per = stack.shape[1] // width  # output instants per block
+        count = out.shape[0]
+        full = count // per
+        if full:
+            np.matmul(starts[:full], stack, out=out[:full * per].reshape(full, per * width))
+        rest = count - full * per
+        if rest:
+            out[full * per:] = (starts[full] @ stack[:, :rest * width]).reshape(rest, width)
+
+    # -- anywhere in a step ----------------------------------------------------
+    def propagate(self, z, tau):
+        """``expm(A tau) z``: the state ``tau`` seconds after ``z``.
+
+        A whole internal step (``tau`` within round-off of ``h``) uses ``P``.
+        """
+        if abs(tau - self.step) <= 4.0 * np.finfo(float).eps * self.step:
+            return self.phi @ z
+        return la.expm(self.matrix * tau) @ z
+
+    def row_values_at(self, z, tau):
+        """``R expm(A tau) z``: the detection rows ``tau`` seconds after ``z``."""
+        return self.rows @ self.propagate(z, tau)
+
+    def series(self, z, span, count=2):
+        """Taylor coefficients of the first ``count`` detection rows on one step.
+
+        ``R expm(A u span) z = sum_k a_k u^k`` for ``u`` in [0, 1], with
+        ``a_k = R A^k z span^k / k!`` (the time derivatives of the rows at the
+        step's start): ``k`` matrix-vector products instead of one matrix
+        exponential per evaluation. The terms are taken until two in a row
+        fall below ``2^-56`` of their sum (at most :data:`SERIES_TERMS`); the
+        caller checks the sum against the exact end value (:class:`StepSolution`).
+
+        Returns
+        -------
+        ndarray, shape (K, count), or None if the terms did not fall off.
+        """
+        rows = self.rows[:count]
+        terms = [rows @ z]
+        size = np.abs(terms[0]).sum()
+        x = z
+        for k in range(1, SERIES_TERMS):
+            x = self.matrix @ x * (span / k)
+            terms.append(rows @ x)
+            size += np.abs(terms[-1]).sum()
+            if np.abs(terms[-1]).sum() + np.abs(terms[-2]).sum() <= 2.0**-56 * size:
+                return np.array(terms)
+        return None
+
+
+class StepSolution:
+    """The verifying values ``Qbar_j`` on one step, at any instant in it.
+
+    From the Taylor series of the exact solution (:meth:`DensePropagator.series`)
+    when its sum at the step's end matches the exact end value to
+    :data:`SERIES_TOLERANCE` (relative), else from the matrix exponential at
+    each instant; either is the exact solution to round-off (measured: the
+    two agree to 3e-15 relative for ``omega_max h`` up to 0.8).
+
+    Parameters
+    ----------
+    propagator : DensePropagator
+    z : ndarray
+        State at the step's start.
+    span : float
+        Step length, s.
+    end : ndarray, shape (2,)
+        ``Qbar_j`` at the step's end on the exact solution, N.
+    """
+
+    def __init__(self, propagator, z, span, end):
+        self.propagator, self.z, self.span = propagator, z, span
+        series = propagator.series(z, span)
+        if series is not None:
+            scale = np.abs(series).sum(axis=0) + np.abs(end)
+            if np.all(np.abs(series.sum(axis=0) - end) <= SERIES_TOLERANCE * scale):
+                self._coefficients = [tuple(float(a) for a in column) for column in series.T]
+                return
+        self._coefficients = None
+
+    def value(self, theta, wheel):
+        """``Qbar`` of ``wheel`` ``theta`` seconds into the step, N."""
+        if self._coefficients is None:
+            return float(self.propagator.row_values_at(self.z, theta)[wheel])
+        u = theta / self.span
+        total = 0.0
+        for a in reversed(self._coefficients[wheel]):
+            total = total * u + a
+        return total
+
+
+__all__ = ["BLOCK_TARGET", "SERIES_TERMS", "SERIES_TOLERANCE", "DensePropagator",
+           "StepSolution"]

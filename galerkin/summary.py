@@ -1,0 +1,234 @@
+"""The summary of one run, without output histories: ``simulate(..., record="summary")``.
+
+A parameter study needs a few numbers per run, not 50,001 samples of every
+coordinate. :class:`SimulationSummary` holds them:
+
+* the switch record, the separation intervals and the contact-loss times;
+* per wheel the peak tyre force and its instant, and the least verifying
+  value ``Qbar_j`` (negative once a wheel has left the road: how far it was
+  from landing; positive: the margin against separation);
+* the peak body vertical acceleration ``|u_b''|`` and its instant.
+
+The peaks are taken over the samples of the output grid, exactly as from a
+full run's histories (:meth:`SimulationSummary.from_result`), so the two
+agree bit for bit: the event integrator detects its switches on the same
+numbers in both modes and records the verifying values and the body
+acceleration from them (:mod:`galerkin.integrators.event`). With it a
+summary run collects the peaks while it goes (:class:`SummaryRecorder`) and
+forms no histories at all; the other integrators run in full and the
+summary is reduced from their result.
+
+>>> from galerkin import simulate, paper_scenario
+>>> summary = simulate(paper_scenario().replace(duration=1.2), record="summary")
+>>> round(summary.contact_loss_time["left"], 6), summary.row()["switches"]
+(0.057027, 4)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ParameterError
+from .integrators.common import separation_intervals
+from .road_profile import WHEELS
+
+RECORDS = ("full", "summary")
+"""Values of :func:`galerkin.simulate`'s ``record`` option."""
+
+ROW_KEYS = (
+    "left_contact_loss_time_s", "right_contact_loss_time_s",
+    "left_separations", "right_separations", "switches", "first_separation_time_s",
+    "left_peak_tyre_force_N", "left_peak_tyre_force_time_s",
+    "right_peak_tyre_force_N", "right_peak_tyre_force_time_s",
+    "peak_body_acceleration_m_s2", "peak_body_acceleration_time_s",
+    "left_least_verifying_value_N", "right_least_verifying_value_N",
+)
+"""The keys of :meth:`SimulationSummary.row`, in order."""
+
+
+def check_record(record):
+    """Return ``record`` if it is one of :data:`RECORDS`, else raise ParameterError."""
+    if not isinstance(record, str) or record not in RECORDS:
+        raise ParameterError("record", record, "one of " + ", ".join(RECORDS))
+    return record
+
+
+@dataclass(frozen=True, eq=False)
+class SimulationSummary:
+    """The summary quantities of one run (see the module docstring). Units: N, m/s^2, s.
+
+    Attributes
+    ----------
+    scenario : Scenario
+    road : RoadModel
+    separation : bool
+    integrator : dict
+        Integrator name and settings, as in a full result.
+    static : StaticState
+    duration : float
+        The last output instant, s.
+    switches : list of Switch
+    separation_intervals : list of two lists of (start, end)
+    peak_tyre_force, peak_tyre_force_time : tuple of two floats
+        Largest tyre force of each wheel on the output grid (N; the bilateral
+        ``Qbar`` without separation) and its first instant (s).
+    peak_body_acceleration, peak_body_acceleration_time : float
+        Largest ``|u_b''|`` on the output grid (m/s^2) and its first instant (s).
+    least_verifying_value : tuple of two floats
+        Smallest ``Qbar_j`` of each wheel on the output grid, N.
+    """
+
+    scenario: object
+    road: object
+    separation: bool
+    integrator: dict
+    static: object
+    duration: float
+    switches: list
+    separation_intervals: list
+    peak_tyre_force: tuple
+    peak_tyre_force_time: tuple
+    peak_body_acceleration: float
+    peak_body_acceleration_time: float
+    least_verifying_value: tuple
+
+    @property
+    def contact_loss_time(self):
+        """Total time of losing contact per wheel, ``{"left": s, "right": s}``."""
+        return {WHEELS[j]: float(sum(end - start for start, end in self.separation_intervals[j]))
+                for j in range(2)}
+
+    @property
+    def first_separation_time(self):
+        """Earliest instant any wheel leaves the road, s; None if none does."""
+        starts = [iv[0][0] for iv in self.separation_intervals if iv]
+        return float(min(starts)) if starts else None
+
+    def row(self):
+        """The summary as a flat dict with the keys :data:`ROW_KEYS` (NaN
+        ``first_separation_time_s`` when no wheel separates)."""
+        row = {}
+        loss = self.contact_loss_time
+        for j, wheel in enumerate(WHEELS):
+            row[f"{wheel}_contact_loss_time_s"] = loss[wheel]
+            row[f"{wheel}_separations"] = len(self.separation_intervals[j])
+            row[f"{wheel}_peak_tyre_force_N"] = float(self.peak_tyre_force[j])
+            row[f"{wheel}_peak_tyre_force_time_s"] = float(self.peak_tyre_force_time[j])
+            row[f"{wheel}_least_verifying_value_N"] = float(self.least_verifying_value[j])
+        row["switches"] = len(self.switches)
+        first = self.first_separation_time
+        row["first_separation_time_s"] = math.nan if first is None else first
+        row["peak_body_acceleration_m_s2"] = float(self.peak_body_acceleration)
+        row["peak_body_acceleration_time_s"] = float(self.peak_body_acceleration_time)
+        return {key: row[key] for key in ROW_KEYS}
+
+    as_dict = row
+
+    @classmethod
+    def from_result(cls, result):
+        """The summary of a full :class:`~galerkin.result.SimulationResult`."""
+        forces = result.tyre_forces
+        force_index = np.argmax(forces, axis=0)
+        body = np.abs(result.body_acceleration)
+        body_index = int(np.argmax(body))
+        return cls(
+            scenario=result.scenario, road=result.road, separation=result.separation,
+            integrator=result.integrator, static=result.static,
+            duration=float(result.times[-1]), switches=list(result.switches),
+            separation_intervals=result.separation_intervals,
+            peak_tyre_force=tuple(float(forces[force_index[j], j]) for j in range(2)),
+            peak_tyre_force_time=tuple(float(result.times[force_index[j]]) for j in range(2)),
+            peak_body_acceleration=float(body[body_index]),
+            peak_body_acceleration_time=float(result.times[body_index]),
+            least_verifying_value=tuple(float(v) for v in result.verifying_values.min(axis=0)))
+
+
+class SummaryRecorder:
+    """Collects the summary's peaks while an integrator runs; stores no histories.
+
+    The integrator calls :meth:`record_detected` with the verifying values
+    and the body acceleration at output indices, in time order, each index
+    once (a full :class:`~galerkin.integrators.common.Recorder` gets the
+    same values at the same indices). Ties keep the first instant, as
+    ``argmax`` over the full histories does.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+    """
+
+    histories = False
+    """The integrator forms no output histories for this recorder."""
+
+    def __init__(self, system):
+        self.system = system
+        self.time_step = system.scenario.run.time_step
+        self.sample_count = system.scenario.run.sample_count
+        self.filled = 0
+        self._force = np.full(2, -np.inf)
+        self._force_index = np.zeros(2, dtype=np.intp)
+        self._body = -np.inf
+        self._body_index = 0
+        self._least = np.full(2, np.inf)
+
+    def record_detected(self, index, verifying, body_acceleration, state):
+        """Take the samples at output ``index`` (int or slice of consecutive ints).
+
+        Parameters
+        ----------
+        verifying : ndarray, shape (k, 2)
+            ``Qbar_j``, N.
+        body_acceleration : ndarray, shape (k,)
+            ``u_b''``, m/s^2.
+        state : tuple
+            The contact state holding at these instants.
+        """
+        first = index.start if isinstance(index, slice) else int(index)
+        if first < self.filled:  # the histories would keep only the last value
+            raise RuntimeError(f"internal error: output {first} recorded twice")
+        verifying = np.atleast_2d(verifying)
+        body = np.abs(np.atleast_1d(body_acceleration))
+        self.filled = first + body.size
+        for j in range(2):
+            values = verifying[:, j]
+            k = int(np.argmax(values))
+            # the tyre force is max(0, s_j Qbar_j) (bilateral: Qbar_j); its first
+            # largest sample is Qbar_j's when that is positive, else the first sample
+            if not self.system.separation:
+                force = values[k]
+            elif state[j] and values[k] > 0.0:
+                force = values[k]
+            else:
+                force, k = 0.0, 0
+            if force > self._force[j]:
+                self._force[j], self._force_index[j] = force, first + k
+            self._least[j] = min(self._least[j], float(values.min()))
+        k = int(np.argmax(body))
+        if body[k] > self._body:
+            self._body, self._body_index = body[k], first + k
+
+    def summary(self, scenario, road, integrator, static, switches):
+        """The :class:`SimulationSummary` of the run (all samples recorded)."""
+        if self.filled != self.sample_count:  # pragma: no cover - integrator contract
+            raise RuntimeError(f"internal error: {self.filled} of {self.sample_count} "
+                               "outputs recorded")
+        def time(index):
+            """Output instant ``index``: ``index * dt``, the full run's ``times[index]``."""
+            return float(int(index) * self.time_step)
+
+        end = time(self.sample_count - 1)
+        return SimulationSummary(
+            scenario=scenario, road=road, separation=self.system.separation,
+            integrator=integrator, static=static, duration=end, switches=list(switches),
+            separation_intervals=separation_intervals(switches, (1, 1), end),
+            peak_tyre_force=tuple(float(f) for f in self._force),
+            peak_tyre_force_time=tuple(time(i) for i in self._force_index),
+            peak_body_acceleration=float(self._body),
+            peak_body_acceleration_time=time(self._body_index),
+            least_verifying_value=tuple(float(v) for v in self._least))
+
+
+__all__ = ["RECORDS", "ROW_KEYS", "SimulationSummary", "SummaryRecorder", "check_record"]
