@@ -55,11 +55,14 @@ import numpy as np
 import scipy.linalg as la
 from scipy.optimize import brentq
 
-from ..augmented import AugmentedLayout, augmented_matrix, observation_matrix, verifying_rows
+from ..augmented import (AugmentedLayout, as_dense, augmented_matrix, observation_matrix,
+                         solve_with_mass, verifying_rows)
 from ..errors import ParameterError
+from ..stability.eigen import eigenvalues
 from .base import Integrator
 from .common import ContactTracker, Progress
-from .propagators import DensePropagator, StepSolution
+from .modal import ModalPropagator, NoModalForm, diagonal_road, modal_form
+from .propagators import DensePropagator
 from .switching import StepEnds, earliest_switch, hermite_minimum, may_dip
 
 MAX_SUBSTEPS = 256
@@ -69,8 +72,16 @@ chunk without one, up to :data:`MAX_CHUNK`)."""
 MAX_CHUNK = 65536
 """Most internal steps evaluated at once (bounds the work wasted past a switch)."""
 ROOT_RTOL = 4.0 * np.finfo(float).eps
-PROPAGATIONS = ("auto", "expm")
+PROPAGATIONS = ("auto", "expm", "modal")
 """Values of the ``propagation`` option (:mod:`galerkin.integrators.propagators`)."""
+
+TYRE_VISIBILITY = 1e-2
+"""Share of the tyres' view of the modes that the internal grid of the modal
+propagation must resolve (:meth:`EventExact._seen_rate`)."""
+MODAL_SIZE = 250
+"""First-order size ``2 (4 + n)`` above which ``propagation="auto"`` propagates in the
+eigenbasis (measured on the complete basis: equal cost near N = 120; at N = 160 the
+eigenbasis takes 0.37 s per simulated second, powers of ``expm`` 0.46 s)."""
 
 VALUES, RATES, BODY = slice(0, 2), slice(2, 4), 4
 """Detection rows ``R``: ``Qbar_j`` (N), ``dQbar_j/dt`` (N/s), body acceleration (m/s^2)."""
@@ -103,25 +114,80 @@ class EventExact(Integrator):
         self._matrices = {}
         self._propagators = {}
         self._verify_rows = verifying_rows(system)  # Qbar_j = c_j . z
+        self._forms = {}
+        self.propagation = self._choose_propagation(propagation)
         self.omega_max = self._largest_rate()
+        self.seen_rate = self._seen_rate() if self.propagation == "modal" else self.omega_max
         if substeps is None:
-            substeps = max(1, math.ceil(self.dt * self.omega_max / (math.pi / 4)))
+            substeps = max(1, math.ceil(self.dt * self.seen_rate / (math.pi / 4)))
             substeps = min(substeps, MAX_SUBSTEPS)
         elif isinstance(substeps, bool) or not isinstance(substeps, int) \
                 or not 1 <= substeps <= 100000:
             raise ParameterError("substeps", substeps, "an integer from 1 to 100000")
         self.substeps = int(substeps)
         self.h = self.dt / self.substeps
-        self.propagation = "expm"
         self._tolerance = 1e-9 * max(float(np.max(np.abs(initial.tyre_forces))), 1.0)
         self._chunk = MAX_CHUNK
 
+    def _choose_propagation(self, requested):
+        """``"expm"`` or ``"modal"`` for the ``propagation`` option (see the class docstring)."""
+        if requested == "expm":
+            return "expm"
+        try:
+            diagonal_road(self.system.road)
+        except NoModalForm:
+            if requested == "modal":
+                raise ParameterError("propagation", requested,
+                                     "'auto' or 'expm' for this road model (its matrices "
+                                     "are not diagonal)") from None
+            return "expm"
+        if requested == "modal" or 2 * self.system.size > MODAL_SIZE:
+            return "modal"
+        return "expm"
+
     def settings(self):
-        return {"integrator": self.name, "output_step_s": self.dt,
-                "substeps": self.substeps, "internal_step_s": self.h,
-                "omega_max_rad_s": self.omega_max,
-                "root_finding": "Brent on the exact solution, rtol 4 eps",
-                "propagation": self.propagation}
+        settings = {"integrator": self.name, "output_step_s": self.dt,
+                    "substeps": self.substeps, "internal_step_s": self.h,
+                    "omega_max_rad_s": self.omega_max,
+                    "root_finding": "Brent on the exact solution, rtol 4 eps",
+                    "propagation": self.propagation}
+        if self.propagation == "modal":
+            settings["tyre_seen_rate_rad_s"] = self.seen_rate
+        return settings
+
+    def _form(self, state):
+        """The :class:`~galerkin.integrators.modal.ModalForm` of ``state`` (cached)."""
+        if state not in self._forms:
+            self._forms[state] = modal_form(self.system, state,
+                                            self._system_matrix(state)["A"])
+        return self._forms[state]
+
+    def _seen_rate(self):
+        """The fastest mode the tyres see, 1/s: what the internal grid must resolve.
+
+        Per mode of state (1, 1), the amplitude of its part of ``Qbar_j`` after
+        a unit step of the tyre forces, ``sum_ij |c_i x_k| |y_k b_j| / |mu_k|``
+        (``b_j``: the tyre force's input). The grid resolves every mode up to
+        the fastest one that the modes above it carry :data:`TYRE_VISIBILITY`
+        of the total of, and every mode of the dense part; what the faster
+        ones add to ``Qbar_j`` is bounded while integrating and searched on a
+        finer grid where it could matter
+        (:meth:`_guarded_trigger`), so the rule sets the cost, not the result.
+        """
+        form = self._form((1, 1))
+        layout = self.layout
+        load = np.zeros((self.m, 2))
+        load[layout.velocities] = solve_with_mass(as_dense(self.system.mass),
+                                                  self.system.tyre_load.T)
+        seen = (np.abs(self._verify_rows @ form.right).sum(axis=0)
+                * np.abs(form.left @ load).sum(axis=1) * form.weights / np.abs(form.values))
+        rates = np.abs(form.values)
+        order = np.argsort(rates)
+        tail = np.cumsum(seen[order][::-1])[::-1]
+        carried = np.flatnonzero(tail >= TYRE_VISIBILITY * tail[0])
+        seen_rate = rates[order][carried[-1]] if carried.size else 0.0
+        dense = np.abs(la.eigvals(form.dense_matrix)).max(initial=0.0)
+        return float(max(seen_rate, dense))
 
     # -- the augmented linear system ------------------------------------
     def _system_matrix(self, state):
@@ -137,12 +203,18 @@ class EventExact(Integrator):
         return entry
 
     def _largest_rate(self):
+        """Largest eigenvalue modulus of ``A(s)`` in states (1, 1) and (0, 0), 1/s.
+
+        By :func:`galerkin.stability.eigenvalues` (dense QR for small systems,
+        the ``O(n^2)`` structured method for large ones); the rigid-body
+        zeros it leaves out do not matter here.
+        """
         states = {(1, 1), (0, 0)} & set(self.system.states) or {(1, 1)}
         largest = 0.0
-        first_order = self.layout.first_order
-        for state in states:
-            dynamic = self._system_matrix(state)["A"][first_order, first_order]
-            largest = max(largest, float(np.max(np.abs(la.eigvals(dynamic)))))
+        for state in sorted(states):
+            values = eigenvalues(self.system, state)[0]
+            if values.size:
+                largest = max(largest, float(np.max(np.abs(values))))
         return largest
 
     def _propagator(self, state):
@@ -150,13 +222,19 @@ class EventExact(Integrator):
         if state not in self._propagators:
             entry = self._system_matrix(state)
             observation = self._observation(state) if self._histories else None
-            self._propagators[state] = DensePropagator(entry["A"], self.h, entry["rows"],
-                                                       self.substeps, observation)
+            if self.propagation == "modal":
+                self._propagators[state] = ModalPropagator(
+                    self._form(state), self.h, entry["rows"], self.substeps, observation)
+            else:
+                self._propagators[state] = DensePropagator(
+                    entry["A"], self.h, entry["rows"], self.substeps, observation,
+                    rate=self.omega_max)
         return self._propagators[state]
 
     def _rows(self, z):
-        """Detection rows ``R z`` in the current state: values, rates, body acceleration."""
-        return self._system_matrix(self.tracker.state)["rows"] @ z
+        """Detection rows ``R z`` in the current state: values, rates, body acceleration
+        (and, for a guarded propagator, the unresolved modes' values and rates)."""
+        return self._propagator(self.tracker.state).rows @ z
 
     def _propagate(self, state, z, tau):
         return self._propagator(state).propagate(z, tau)
@@ -230,7 +308,8 @@ class EventExact(Integrator):
         starts = propagator.block_starts(z, -(-steps // propagator.block))
         ends = propagator.row_values(starts, first=self._rows(z))[:, :steps + 1]
         values = ends[:, 1:]  # R z at steps 1 .. steps (ends: from step 0)
-        trigger = self._first_trigger(ends, self.h, lambda i: propagator.state_at(starts, i))
+        trigger = self._first_trigger(ends, self.h, lambda i: propagator.state_at(starts, i),
+                                      propagator.unresolved_bound(z, steps * self.h))
         accepted = steps if trigger is None else trigger
         self._record_chunk(recorder, propagator, starts, k, accepted, values)
         if trigger is None:
@@ -271,17 +350,21 @@ class EventExact(Integrator):
         """Verifying values signed so that a negative value triggers a switch."""
         return values * self.tracker.sign
 
-    def _first_trigger(self, ends, span, state_at):
+    def _first_trigger(self, ends, span, state_at, guard=None):
         """Index ``i`` of the first step (from point ``i`` to ``i + 1``) that holds a switch.
 
-        ``ends`` (shape (5, K + 1)) holds the detection rows ``R z`` at the
+        ``ends`` (shape (r, K + 1)) holds the detection rows ``R z`` at the
         points; ``state_at(i)`` gives the state at point ``i``. A step holds
         a switch when a signed verifying value ends negative, or when its
         cubic Hermite interpolant dips below zero and the exact solution at
-        the dip confirms it.
+        the dip confirms it. With ``guard`` (the bound of the unresolved
+        modes' part, :meth:`_guarded_trigger`) the rules apply to the resolved
+        part and a finer grid.
         """
         if not self.system.separation:
             return None
+        if guard is not None:
+            return self._guarded_trigger(ends, span, state_at, guard)
         sign = self.tracker.sign
         last = ends.shape[1] - 1  # the first step whose end is negative, or the last step
         negative = False
@@ -318,9 +401,51 @@ class EventExact(Integrator):
                     return i
         return last if negative else None
 
+    def _guarded_trigger(self, ends, span, state_at, guard):
+        """:meth:`_first_trigger` when some modes are faster than the grid resolves.
+
+        ``Qbar_j = resolved + unresolved`` with ``|unresolved| <= guard_j``
+        (:meth:`~galerkin.integrators.modal.ModalPropagator.unresolved_bound`).
+        A step can hold a switch only if the cubic Hermite interpolant of the
+        resolved part (rows 5-8 of ``ends`` are the unresolved part) comes
+        within ``guard_j`` of zero; each such step, in order, is searched on a
+        grid fine enough for the fastest mode (:meth:`_fine_trigger`).
+        """
+        sign = self.tracker.sign[:, None]
+        f = (ends[VALUES] - ends[5:7]) * sign
+        d = (ends[RATES] - ends[7:9]) * sign
+        f0, d0, f1, d1 = f[:, :-1], d[:, :-1], f[:, 1:], d[:, 1:]
+        bound = guard[:, None]
+        near = np.minimum(f0, f1) - (4.0 / 27.0) * span * (np.abs(d0) + np.abs(d1)) < bound
+        if not near.any():
+            return None
+        _, lowest = hermite_minimum(f0[near], d0[near], f1[near], d1[near], span)
+        close = np.zeros_like(near)
+        close[near] = lowest < np.broadcast_to(bound, near.shape)[near]
+        for i in np.flatnonzero(close.any(axis=0)):
+            if self._fine_trigger(state_at(int(i)), span) is not None:
+                return int(i)
+        return None
+
+    def _fine_grid(self, span):
+        """Points of the fine grid over a step of ``span`` s: ``fastest * span / count <= pi/4``."""
+        fastest = self._propagator(self.tracker.state).fastest
+        return max(1, math.ceil(span * fastest / (math.pi / 4)))
+
+    def _fine_trigger(self, z, span):
+        """``(i, values, count)``: the first sub-step of the fine grid over the step of
+        ``span`` s from ``z`` that holds a switch, or None."""
+        propagator = self._propagator(self.tracker.state)
+        count = self._fine_grid(span)
+        values = propagator.fine_values(z, span, count)
+        fine = span / count
+        i = self._first_trigger(values, fine,
+                                lambda i: propagator.propagate(z, i * fine) if i else z)
+        return None if i is None else (i, values, count)
+
     def _step_solution(self, z, span, end):
         """``Qbar_j`` on the step of ``span`` s from ``z`` (``end``: their exact end values)."""
-        return StepSolution(self._propagator(self.tracker.state), z, span, end)
+        return self._propagator(self.tracker.state).step_solution(z, span, end)
 
     def _confirmed_dip(self, solution, step, wheel):
         """Time in the step (:class:`StepSolution` ``solution``, :class:`StepEnds`
@@ -338,7 +463,21 @@ class EventExact(Integrator):
         """Earliest switch in ``[0, span]`` from ``z``: ``(theta, wheel)``, or None.
 
         ``start`` and ``end``: the detection rows ``R z`` at the step's ends.
+        With unresolved modes the step is searched on the fine grid first.
         """
+        if self._propagator(self.tracker.state).guarded:
+            fine = self._fine_trigger(z, span)
+            if fine is None:
+                return None
+            i, values, count = fine
+            sub = span / count
+            z_sub = self._propagate(self.tracker.state, z, i * sub) if i else z
+            located = self._locate_resolved(z_sub, values[:, i], values[:, i + 1], sub)
+            return None if located is None else (i * sub + located[0], located[1])
+        return self._locate_resolved(z, start, end, span)
+
+    def _locate_resolved(self, z, start, end, span):
+        """:meth:`_locate` on a step the grid resolves."""
         step = StepEnds.signed((start[VALUES], start[RATES]), (end[VALUES], end[RATES]),
                                self.tracker.sign, span)
         solution = self._step_solution(z, span, end[VALUES])
@@ -377,7 +516,8 @@ class EventExact(Integrator):
     def _first_switch(self, z, z_end, span):
         """``(theta, wheel)`` of the first switch in a single step, or None."""
         ends = np.column_stack([self._rows(z), self._rows(z_end)])
-        if self._first_trigger(ends, span, lambda i: z) is None:
+        guard = self._propagator(self.tracker.state).unresolved_bound(z, span)
+        if self._first_trigger(ends, span, lambda i: z, guard) is None:
             return None
         return self._locate(z, ends[:, 0], ends[:, 1], span)
 

@@ -34,7 +34,92 @@ SERIES_TOLERANCE = 1e-12
 """Relative agreement of the series' end value with the exact one (:class:`StepSolution`)."""
 
 
-class DensePropagator:
+class Propagator:
+    """What the event integrator needs of a contact state's exact solution.
+
+    A subclass keeps the states of a chunk's block starts in its own
+    *coordinates* (one row per block start, :meth:`block_starts`) and gives
+    the detection rows ``R`` and the observation rows ``O`` as stacks acting
+    on them (:meth:`_rows_transposed`, :meth:`_outputs_transposed`), so that
+    :meth:`row_values` and :meth:`output_values` are one matrix product each.
+
+    Attributes
+    ----------
+    step : float
+        Internal step ``h``, s.
+    rows : ndarray, shape (r, m)
+        Detection rows ``R``.
+    observation : ndarray, shape (w, m) or None
+        Observation rows ``O``.
+    stride, block : int
+        Internal steps between outputs; internal steps per block (a multiple of ``stride``).
+    """
+
+    def __init__(self, step, rows, stride=1, observation=None):
+        self.step = step
+        self.rows = rows
+        self.observation = observation
+        self.stride = int(stride)
+        self.block = self.stride * -(-BLOCK_TARGET // self.stride)
+        self._row_stack = None
+        self._output_stacks = {}
+
+    def row_values(self, starts, first=None):
+        """``R z`` at internal steps ``1 .. count * block`` after the first block start:
+        shape (r, count * block).
+
+        One row per detection row, contiguous (the detection works along them).
+        With ``first`` (shape (r,)), the rows start with it (the values at
+        step 0): shape (r, 1 + count * block).
+        """
+        count, r = starts.shape[0], self.rows.shape[0]
+        lead = 0 if first is None else 1
+        values = np.empty((r, lead + count * self.block))
+        if lead:
+            values[:, 0] = first
+        products = (starts @ self._rows_transposed()).reshape(count, r, self.block)
+        values[:, lead:].reshape(r, count, self.block)[...] = products.transpose(1, 0, 2)
+        return values
+
+    def output_values(self, starts, first, out):
+        """Observations ``O z`` at internal steps ``first, first + stride, ..``, in place.
+
+        Parameters
+        ----------
+        starts : ndarray
+            :meth:`block_starts` of the chunk.
+        first : int
+            Offset of the first output instant, ``1 .. stride``.
+        out : ndarray, shape (k, w)
+            C-contiguous; filled with the first ``k`` output instants.
+        """
+        stack = self._outputs_transposed(first)
+        width = self.observation.shape[0]
+        per = stack.shape[1] // width  # output instants per block
+        count = out.shape[0]
+        full = count // per
+        if full:
+            np.matmul(starts[:full], stack, out=out[:full * per].reshape(full, per * width))
+        rest = count - full * per
+        if rest:
+            out[full * per:] = (starts[full] @ stack[:, :rest * width]).reshape(rest, width)
+
+    guarded = False
+    """True when some modes are faster than the internal grid resolves; then
+    :attr:`rows` carries four more rows (their part of the verifying values
+    and rates) and :meth:`unresolved_bound` bounds them (the modal propagator)."""
+
+    def unresolved_bound(self, z, duration):
+        """Bound on what unresolved modes add to ``|Qbar_j|`` over ``duration`` s from ``z``:
+        shape (2,), N, or None when every mode is resolved."""
+        return None
+
+    def output_offsets(self, first):
+        """Offsets from a block start of its output instants: ``first, first + stride, .. <= block``."""
+        return np.arange(first, self.block + 1, self.stride)
+
+
+class DensePropagator(Propagator):
     """Powers of ``P = expm(A h)`` for one contact state.
 
     Parameters
@@ -52,20 +137,18 @@ class DensePropagator:
     observation : ndarray, shape (w, m), optional
         Observation rows ``O``: what is recorded at the output instants
         (the recorder's table row, :func:`galerkin.augmented.observation_matrix`).
+    rate : float, optional
+        A bound on the eigenvalue moduli of ``A``, 1/s: steps shorter than
+        ``1 / rate`` are taken by the Taylor series (:meth:`propagate`).
     """
 
-    def __init__(self, matrix, step, rows, stride=1, observation=None):
+    def __init__(self, matrix, step, rows, stride=1, observation=None, rate=None):
+        super().__init__(step, rows, stride, observation)
         self.matrix = matrix
-        self.step = step
-        self.rows = rows
-        self.observation = observation
-        self.stride = int(stride)
-        self.block = self.stride * -(-BLOCK_TARGET // self.stride)
+        self.rate = rate
         self.dimension = matrix.shape[0]
         self._squares = [la.expm(matrix * step)]  # P^(2^l)
         self._block_powers = []                     # (P^block)^(2^l), transposed
-        self._row_stack = None
-        self._output_stacks = {}
 
     @property
     def phi(self):
@@ -145,22 +228,6 @@ class DensePropagator:
                 stack.transpose(1, 0, 2).reshape(-1, self.dimension).T)
         return self._row_stack
 
-    def row_values(self, starts, first=None):
-        """``R z`` at internal steps ``1 .. count * block`` after ``starts[0]``: (r, count * block).
-
-        One row per detection row, contiguous (the detection works along them).
-        With ``first`` (shape (r,)), the rows start with it (the values at
-        step 0): shape (r, 1 + count * block).
-        """
-        count, r = starts.shape[0], self.rows.shape[0]
-        lead = 0 if first is None else 1
-        values = np.empty((r, lead + count * self.block))
-        if lead:
-            values[:, 0] = first
-        products = (starts @ self._rows_transposed()).reshape(count, r, self.block)
-        values[:, lead:].reshape(r, count, self.block)[...] = products.transpose(1, 0, 2)
-        return values
-
     def state_at(self, starts, steps):
         """State ``steps`` internal steps after ``starts[0]`` (``0 <= steps <= count * block``)."""
         j = min(steps // self.block, starts.shape[0] - 1)
@@ -175,38 +242,33 @@ class DensePropagator:
                 stack.reshape(-1, self.dimension).T)
         return self._output_stacks[first]
 
-    def output_values(self, starts, first, out):
-        """Observations ``O z`` at internal steps ``first, first + stride, ..``, in place.
-
-        Parameters
-        ----------
-        starts : ndarray, shape (count, m)
-            :meth:`block_starts` of the chunk.
-        first : int
-            Offset of the first output instant, ``1 .. stride``.
-        out : ndarray, shape (k, w)
-            C-contiguous; filled with the first ``k`` output instants.
-        """
-        stack = self._outputs_transposed(first)
-        width = self.observation.shape[0]
-        per = stack.shape[1] // width  # output instants per block
-        count = out.shape[0]
-        full = count // per
-        if full:
-            np.matmul(starts[:full], stack, out=out[:full * per].reshape(full, per * width))
-        rest = count - full * per
-        if rest:
-            out[full * per:] = (starts[full] @ stack[:, :rest * width]).reshape(rest, width)
-
     # -- anywhere in a step ----------------------------------------------------
     def propagate(self, z, tau):
         """``expm(A tau) z``: the state ``tau`` seconds after ``z``.
 
-        A whole internal step (``tau`` within round-off of ``h``) uses ``P``.
+        A whole internal step (``tau`` within round-off of ``h``) uses ``P``;
+        a shorter one with ``rate tau <= 1`` the Taylor series
+        ``sum_k (A tau)^k z / k!``, to the term where ``(rate tau)^k / k!``
+        falls below ``2^-60`` (the solution's time derivatives grow like
+        ``rate^k``; measured: it agrees with ``expm`` to 3e-16 of each part
+        of the state); any other the matrix exponential.
         """
         if abs(tau - self.step) <= 4.0 * np.finfo(float).eps * self.step:
             return self.phi @ z
+        if self.rate is not None and 0.0 <= self.rate * tau <= 1.0:
+            total, term, bound = z.copy(), z, 1.0
+            for k in range(1, SERIES_TERMS):
+                term = self.matrix @ term * (tau / k)
+                total += term
+                bound *= self.rate * tau / k
+                # stop where the bound says so and the terms agree
+                if bound <= 2.0**-60 and np.abs(term).max() <= 2.0**-52 * np.abs(total).max():
+                    return total
         return la.expm(self.matrix * tau) @ z
+
+    def step_solution(self, z, span, end):
+        """``Qbar_j`` on the step of ``span`` s from ``z`` (:class:`StepSolution`)."""
+        return StepSolution(self, z, span, end)
 
     def row_values_at(self, z, tau):
         """``R expm(A tau) z``: the detection rows ``tau`` seconds after ``z``."""
@@ -280,5 +342,5 @@ class StepSolution:
         return total
 
 
-__all__ = ["BLOCK_TARGET", "SERIES_TERMS", "SERIES_TOLERANCE", "DensePropagator",
+__all__ = ["BLOCK_TARGET", "SERIES_TERMS", "SERIES_TOLERANCE", "Propagator", "DensePropagator",
            "StepSolution"]
