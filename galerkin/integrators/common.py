@@ -22,6 +22,18 @@ MAX_SWITCHES = 200000
 """A run with more contact switches than this is stopped with an error."""
 
 
+def _read_only_signs():
+    """``{state: sign array}``, shared and read-only."""
+    signs = {}
+    for state in ((1, 1), (1, 0), (0, 1), (0, 0)):
+        signs[state] = np.where(np.array(state) == 1, 1.0, -1.0)
+        signs[state].flags.writeable = False
+    return signs
+
+
+_SIGNS = _read_only_signs()
+
+
 @dataclass(frozen=True)
 class Switch:
     """One change of contact state.
@@ -58,8 +70,11 @@ class ContactTracker:
 
     @property
     def sign(self):
-        """+1 for wheels in contact, -1 for separated ones: ``sign * Qbar < 0`` triggers."""
-        return np.where(np.array(self.state) == 1, 1.0, -1.0)
+        """+1 for wheels in contact, -1 for separated ones: ``sign * Qbar < 0`` triggers.
+
+        A shared read-only array per state (the detection asks for it at every step).
+        """
+        return _SIGNS[self.state]
 
     def flip(self, t, wheel):
         """Switch ``wheel`` at instant ``t`` (s)."""

@@ -58,7 +58,7 @@ from scipy.optimize import brentq
 from ..augmented import (AugmentedLayout, as_dense, augmented_matrix, observation_matrix,
                          solve_with_mass, verifying_rows)
 from ..errors import ParameterError
-from ..stability.eigen import eigenvalues
+from ..stability.eigen import DENSE_LIMIT, eigenvalues
 from .base import Integrator
 from .common import ContactTracker, Progress
 from .modal import ModalPropagator, NoModalForm, diagonal_road, modal_form
@@ -205,14 +205,20 @@ class EventExact(Integrator):
     def _largest_rate(self):
         """Largest eigenvalue modulus of ``A(s)`` in states (1, 1) and (0, 0), 1/s.
 
-        By :func:`galerkin.stability.eigenvalues` (dense QR for small systems,
-        the ``O(n^2)`` structured method for large ones); the rigid-body
-        zeros it leaves out do not matter here.
+        Dense QR up to a first-order size of
+        :data:`~galerkin.stability.eigen.DENSE_LIMIT`, else
+        :func:`galerkin.stability.eigenvalues` (the ``O(n^2)`` structured
+        method; the rigid-body zeros it leaves out do not matter here).
         """
         states = {(1, 1), (0, 0)} & set(self.system.states) or {(1, 1)}
         largest = 0.0
+        first_order = self.layout.first_order
         for state in sorted(states):
-            values = eigenvalues(self.system, state)[0]
+            if 2 * self.system.size <= DENSE_LIMIT:  # QR on the dense matrix: cheapest here
+                dynamic = self._system_matrix(state)["A"][first_order, first_order]
+                values = la.eigvals(dynamic, check_finite=False)
+            else:
+                values = eigenvalues(self.system, state)[0]
             if values.size:
                 largest = max(largest, float(np.max(np.abs(values))))
         return largest
@@ -451,6 +457,9 @@ class EventExact(Integrator):
         """Time in the step (:class:`StepSolution` ``solution``, :class:`StepEnds`
         ``step``) where the exact signed value of ``wheel`` is negative at the
         Hermite interpolant's minimum, or None."""
+        f0, d0, f1, d1 = (float(x) for x in step.wheel(wheel))
+        if min(f0, f1) >= (4.0 / 27.0) * step.span * (abs(d0) + abs(d1)):
+            return None  # the interpolant cannot reach zero (see _first_trigger)
         u, value = step.hermite_minimum(wheel)
         u = float(u)
         if not (value < 0.0 and 0.0 < u < 1.0):
