@@ -8,22 +8,39 @@ Taylor data makes it autonomous:
     z = [q, q', 1, r_1, r_1', r_1'', r_2, r_2', r_2''],   z' = A(s) z,
 
 with ``(r_j'')' = 0`` (the layout and ``A(s)``: :mod:`galerkin.augmented`).
-So ``z(t + tau) = expm(A(s) tau) z(t)`` exactly (up to
-round-off in the matrix exponential, which, unlike an eigendecomposition,
-is unaffected by the rigid-body Jordan blocks of the state (0, 0)).
+So ``z(t + tau) = expm(A(s) tau) z(t)`` exactly. Two propagators form it
+(option ``propagation``):
 
-Stepping: the internal step is ``h = dt / substeps``; ``substeps`` is chosen
-so that ``omega_max h <= pi / 4`` (``omega_max``: the largest eigenvalue
-modulus of the system), so that a brief excursion of a verifying value
-cannot hide between two samples. The integrator advances in chunks of up
-to :data:`MAX_CHUNK` internal steps (fewer after a switch, growing again),
-each evaluated in a few matrix products by a propagator of the contact
-state (:mod:`galerkin.integrators.propagators`): first the *skeleton* -
-the verifying values ``Qbar_j``, their exact rates and the body
-acceleration at every internal step - on which the switches are detected;
-then, for a full run, the states at the output instants up to the first
-switch. A summary-only run (``record="summary"``) skips the second part,
-and its switch instants are bit-identical to the full run's.
+``"expm"`` (:class:`~galerkin.integrators.propagators.DensePropagator`)
+    powers of the matrix exponential of one internal step: exact to
+    round-off for any ``A(s)``, the rigid-body Jordan blocks of a wheel off
+    the road included; setup ``O(m^3)``, ``m^2`` per recorded output.
+``"modal"`` (:class:`~galerkin.integrators.modal.ModalPropagator`)
+    the eigenbasis of each contact state, for the sine-series roads (whose
+    road modes couple only through the two wheels); the vehicle, the road
+    data and any strongly coupled mode form a small dense part propagated by
+    its matrix exponential (the rigid-body blocks are there); setup
+    ``O(n^2)``, ``O(n)`` per evaluated row.
+``"auto"`` (default)
+    ``"modal"`` for a diagonal road above a first-order size of
+    :data:`MODAL_SIZE`, else ``"expm"``.
+
+Stepping: the internal step is ``h = dt / substeps``. With ``"expm"``,
+``substeps`` is chosen so that ``omega_max h <= pi / 4`` (``omega_max``: the
+largest eigenvalue modulus of the system), so that a brief excursion of a
+verifying value cannot hide between two samples. With ``"modal"`` it is
+tied to what the tyres see (:meth:`EventExact._seen_rate`): the faster
+modes are left unresolved, their part of each verifying value is bounded
+at run time, and a step where it could hide a switch is searched on a grid
+that resolves every mode (:meth:`EventExact._guarded_trigger`). The
+integrator advances in chunks of up to :data:`MAX_CHUNK` internal steps
+(fewer after a switch, growing again), each evaluated in a few matrix
+products: first the *skeleton* - the verifying values ``Qbar_j``, their
+exact rates and the body acceleration at every internal step - on which
+the switches are detected; then, for a full run, the recorder's rows at
+the output instants up to the first switch. A summary-only run
+(``record="summary"``) skips the second part, and its switch instants are
+bit-identical to the full run's.
 
 Switch detection: on each step the verifying values and their exact rates
 are known at both ends; a switch is flagged if the end value has the
@@ -93,11 +110,10 @@ class EventExact(Integrator):
     Parameters
     ----------
     substeps : int or None
-        Internal steps per output step; ``None`` chooses from ``omega_max``.
-    propagation : {"auto", "expm"}
-        How the exact solution is formed (:mod:`galerkin.integrators.propagators`):
-        ``"expm"``, powers of the matrix exponential of one internal step;
-        ``"auto"`` chooses.
+        Internal steps per output step; ``None`` chooses (the module docstring).
+    propagation : {"auto", "expm", "modal"}
+        How the exact solution is formed (the module docstring). ``"modal"``
+        needs a road with diagonal matrices (the sine bases).
     """
 
     name = "event"

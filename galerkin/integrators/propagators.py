@@ -14,6 +14,10 @@ bit-identical.
 :class:`DensePropagator`
     ``P = expm(A h)`` and its powers: exact to round-off for any ``A``
     (the rigid-body Jordan blocks of a wheel off the road included).
+:class:`~galerkin.integrators.modal.ModalPropagator`
+    the eigenbasis of the contact state, for the sine-series roads.
+
+Both derive from :class:`Propagator`, which holds what they share.
 
 Cost per internal step: ``rows * m`` multiply-adds for the detection rows
 (``m``: the augmented dimension) plus ``m^2 / block`` for the block starts;
