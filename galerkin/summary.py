@@ -189,6 +189,10 @@ class SummaryRecorder:
         first = index.start if isinstance(index, slice) else int(index)
         if first < self.filled:  # the histories would keep only the last value
             raise RuntimeError(f"internal error: output {first} recorded twice")
+        if not isinstance(index, slice):
+            self._record_one(first, np.ravel(verifying), float(np.ravel(body_acceleration)[0]),
+                             state)
+            return
         verifying = np.atleast_2d(verifying)
         body = np.abs(np.atleast_1d(body_acceleration))
         self.filled = first + body.size
@@ -209,6 +213,22 @@ class SummaryRecorder:
         k = int(np.argmax(body))
         if body[k] > self._body:
             self._body, self._body_index = body[k], first + k
+
+    def _record_one(self, index, verifying, body_acceleration, state):
+        """:meth:`record_detected` of one sample, in plain floats (the same comparisons)."""
+        self.filled = index + 1
+        for j in range(2):
+            value = float(verifying[j])
+            if not self.system.separation or (state[j] and value > 0.0):
+                force = value
+            else:
+                force = 0.0
+            if force > self._force[j]:
+                self._force[j], self._force_index[j] = force, index
+            self._least[j] = min(self._least[j], value)
+        body = abs(body_acceleration)
+        if body > self._body:
+            self._body, self._body_index = body, index
 
     def summary(self, scenario, road, integrator, static, switches):
         """The :class:`SimulationSummary` of the run (all samples recorded)."""

@@ -107,12 +107,18 @@ class ContactTracker:
         rates_for_state : callable, optional
             ``rates_for_state(state)`` gives the rates after a flip.
         """
+        values = [float(v) for v in values]
         for _ in range(2 * CHATTER_COUNT + 2):
-            f, d = values * self.sign, rates * self.sign
-            wrong = (f < -tolerance) | ((np.abs(f) <= tolerance) & (d < 0.0))
-            if not wrong.any():
+            wrong = None
+            for j in range(2):  # plain floats: two wheels are not worth arrays
+                sign = 1.0 if self.state[j] == 1 else -1.0
+                f, d = sign * values[j], sign * float(rates[j])
+                if f < -tolerance or (abs(f) <= tolerance and d < 0.0):
+                    wrong = j
+                    break
+            if wrong is None:
                 return
-            self.flip(t, int(np.flatnonzero(wrong)[0]))
+            self.flip(t, wrong)
             if rates_for_state is not None:
                 rates = rates_for_state(self.state)
         raise ChatteringError(t, "left or right", 2 * CHATTER_COUNT + 2, 0.0)

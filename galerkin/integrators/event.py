@@ -84,8 +84,9 @@ from .switching import StepEnds, earliest_switch, hermite_minimum, may_dip
 
 MAX_SUBSTEPS = 256
 MIN_CHUNK = 256
-"""Internal steps of the first chunk after a switch (the chunk doubles after each
-chunk without one, up to :data:`MAX_CHUNK`)."""
+"""Fewest internal steps of the chunk after a switch (twice the steps to the
+switch; the chunk grows fourfold after each chunk without one, up to
+:data:`MAX_CHUNK`)."""
 MAX_CHUNK = 65536
 """Most internal steps evaluated at once (bounds the work wasted past a switch)."""
 ROOT_RTOL = 4.0 * np.finfo(float).eps
@@ -272,10 +273,16 @@ class EventExact(Integrator):
         last = (system.scenario.run.sample_count - 1) * sub  # internal index of the end
         end_time = last * h
         kinks = [t for t in profile.kink_times() if t < end_time * (1 + 1e-15)]
+        # the road data at t = 0 and where each kink is stepped to (on the internal
+        # grid if within 1e-9 steps of it), in one call, as polynomial(t) gives them
+        stops = [0.0] + [round(t / h) * h if abs(t / h - round(t / h)) <= 1e-9 else t
+                         for t in kinks]
+        road_data = profile.samples(np.array(stops))
+        road_at = {t: road_data[:, :, i] for i, t in enumerate(stops)}
         z = np.zeros(m)
         z[self.layout.positions] = self.initial.coordinates
         z[self.layout.constant] = 1.0
-        self.layout.set_road(z, profile.polynomial(0.0))
+        self.layout.set_road(z, road_at[0.0])
         self.tracker = ContactTracker((1, 1))
         self._resolve(0.0, z)  # a bump may start at t = 0 with a jump of Qbar
         self._record(recorder, 0, z)
@@ -311,7 +318,7 @@ class EventExact(Integrator):
             z, t = z_new, target
             if target == next_kink:
                 kinks.pop(0)
-                self.layout.set_road(z, profile.polynomial(t))
+                self.layout.set_road(z, road_at[t] if t in road_at else profile.polynomial(t))
                 self._resolve(t, z)
             grid_index = t / h
             if abs(grid_index - round(grid_index)) <= 1e-9:
@@ -335,7 +342,7 @@ class EventExact(Integrator):
         accepted = steps if trigger is None else trigger
         self._record_chunk(recorder, propagator, starts, k, accepted, values)
         if trigger is None:
-            self._chunk = min(MAX_CHUNK, 2 * self._chunk)
+            self._chunk = min(MAX_CHUNK, 4 * self._chunk)
             k += steps
             return propagator.state_at(starts, steps), k, k * self.h, True
         self._chunk = min(MAX_CHUNK, max(MIN_CHUNK, 2 * trigger))

@@ -418,7 +418,10 @@ class ModalPropagator(Propagator):
             np.matmul(zeta[:take], dense, out=zeta[filled:filled + take])
             filled += take
             level += 1
-        return np.hstack([eta.real, eta.imag, zeta])
+        starts = self.buffer("starts", (count, 2 * self.modes + zeta0.size))
+        starts[:, :self.modes], starts[:, self.modes:2 * self.modes] = eta.real, eta.imag
+        starts[:, 2 * self.modes:] = zeta
+        return starts
 
     def _split(self, row):
         k = self.modes

@@ -27,6 +27,8 @@ chunk, so the Python work per chunk, not per step.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import scipy.linalg as la
 
@@ -67,10 +69,25 @@ class Propagator:
         self.block = self.stride * -(-BLOCK_TARGET // self.stride)
         self._row_stack = None
         self._output_stacks = {}
+        self._buffers = {}
+
+    def buffer(self, name, shape, dtype=float):
+        """A work array of ``shape``, reused from call to call.
+
+        The chunk arrays run to megabytes; allocating them afresh each chunk
+        costs a page fault per 4 kB (measured: a fresh 0.7 MB array took four
+        times as long to fill as a reused one). Valid until the next call
+        with the same ``name``.
+        """
+        size = math.prod(shape)
+        held = self._buffers.get(name)
+        if held is None or held.size < size or held.dtype != dtype:
+            held = self._buffers[name] = np.empty(max(size, 1), dtype=dtype)
+        return held[:size].reshape(shape)
 
     def row_values(self, starts, first=None):
         """``R z`` at internal steps ``1 .. count * block`` after the first block start:
-        shape (r, count * block).
+        shape (r, count * block) (a reused work array: valid until the next call).
 
         One row per detection row, contiguous (the detection works along them).
         With ``first`` (shape (r,)), the rows start with it (the values at
@@ -78,11 +95,13 @@ class Propagator:
         """
         count, r = starts.shape[0], self.rows.shape[0]
         lead = 0 if first is None else 1
-        values = np.empty((r, lead + count * self.block))
+        stack = self._rows_transposed()
+        products = np.matmul(starts, stack, out=self.buffer("products", (count, stack.shape[1])))
+        values = self.buffer("values", (r, lead + count * self.block))
         if lead:
             values[:, 0] = first
-        products = (starts @ self._rows_transposed()).reshape(count, r, self.block)
-        values[:, lead:].reshape(r, count, self.block)[...] = products.transpose(1, 0, 2)
+        values[:, lead:].reshape(r, count, self.block)[...] = \
+            products.reshape(count, r, self.block).transpose(1, 0, 2)
         return values
 
     def output_values(self, starts, first, out):
@@ -196,7 +215,7 @@ class DensePropagator(Propagator):
 
         By doubling: ``S[2^l : 2^(l+1)] = S[:2^l] (P^(block 2^l))^T``.
         """
-        starts = np.empty((count, self.dimension))
+        starts = self.buffer("starts", (count, self.dimension))
         starts[0] = z
         filled, level = 1, 0
         while filled < count:
