@@ -178,9 +178,9 @@ class Recorder:
         for name, width in widths.items():
             self.columns[name] = slice(start, start + width)
             start += width
-        self.table = np.zeros((count, start))
-        for name, columns in self.columns.items():
-            setattr(self, name, self.table[:, columns])
+        self._shape = (count, start)
+        self._table = None
+        self._in_order = False
         self.state = np.zeros((count, 2), dtype=np.int8)
         self.filled = 0
         self._road = None
@@ -189,7 +189,42 @@ class Recorder:
     @property
     def width(self):
         """Columns of :attr:`table`."""
-        return self.table.shape[1]
+        return self._shape[1]
+
+    def write_in_order(self):
+        """Promise to write every row once, in time order (the event integrator).
+
+        The table is then not cleared before it is written: 13 MB for the
+        paper's example, whose clearing took 0.7 ms - a twentieth of the run.
+        A row written out of order raises RuntimeError; rows left unwritten
+        at the end read as zeros, as without the promise.
+        """
+        if self._table is None:
+            self._table = np.empty(self._shape)
+            self._in_order = True
+
+    @property
+    def table(self):
+        """The table of histories (see the class docstring)."""
+        if self._table is None:
+            self._table = np.zeros(self._shape)
+        elif self._in_order and self.filled < self._shape[0]:
+            self._table[self.filled:] = 0.0  # never written: zeros, as a cleared table
+        return self._table
+
+    def _history(name):
+        def view(self):
+            return self.table[:, self.columns[name]]
+        view.__doc__ = f"``{name}`` history: a view of :attr:`table`."
+        return property(view)
+
+    coordinates = _history("coordinates")
+    velocities = _history("velocities")
+    accelerations = _history("accelerations")
+    verifying = _history("verifying")
+    tyre_deflection = _history("tyre_deflection")
+    road_deflection = _history("road_deflection")
+    del _history
 
     def _road_samples(self, rows):
         """Road heights and rates under the wheels at output ``rows``: (2, 3, k)."""
@@ -226,8 +261,14 @@ class Recorder:
     def _mark(self, rows, state):
         """Store the contact state at ``rows`` and advance :attr:`filled`."""
         self.state[rows] = np.asarray(state, dtype=np.int8)
-        last = (range(self.times.size)[rows][-1] if isinstance(rows, slice)
-                else int(rows.max()))
+        if isinstance(rows, slice):
+            first, last = rows.start, rows.stop - 1
+        else:
+            first, last = int(rows.min()), int(rows.max())
+        if self._in_order and (first != self.filled or last - first + 1 != (
+                rows.stop - rows.start if isinstance(rows, slice) else rows.size)):
+            raise RuntimeError(f"internal error: outputs {first}..{last} written out of "
+                               f"order (next expected {self.filled})")
         self.filled = max(self.filled, last + 1)
 
     def record(self, index, coordinates, velocities, accelerations, state):
@@ -243,19 +284,27 @@ class Recorder:
         road = self._road_samples(rows)
         deflection = q @ system.tyre_gradient.T + road[:, 0].T
         rate = v @ system.tyre_gradient.T + road[:, 1].T
-        self.coordinates[rows] = q[:, :self.stored]
-        self.velocities[rows] = v[:, :self.stored]
-        self.accelerations[rows] = a[:, :self.stored]
-        self.tyre_deflection[rows] = deflection
-        self.verifying[rows] = verifying_value(system.tyre_stiffness,
-                                               system.tyre_damping, deflection, rate)
-        self.road_deflection[rows] = q[:, 4:] @ system.reading_rows.T  # as the tyre reads it
+        table, columns = self._writable(), self.columns
+        table[rows, columns["coordinates"]] = q[:, :self.stored]
+        table[rows, columns["velocities"]] = v[:, :self.stored]
+        table[rows, columns["accelerations"]] = a[:, :self.stored]
+        table[rows, columns["tyre_deflection"]] = deflection
+        table[rows, columns["verifying"]] = verifying_value(
+            system.tyre_stiffness, system.tyre_damping, deflection, rate)
+        # the road deflection as the tyre reads it
+        table[rows, columns["road_deflection"]] = q[:, 4:] @ system.reading_rows.T
         self._mark(rows, state)
+
+    def _writable(self):
+        """The table for writing (allocated, the unwritten tail left alone)."""
+        if self._table is None:
+            self._table = np.zeros(self._shape)
+        return self._table
 
     def table_rows(self, start, count):
         """The (contiguous) rows ``start .. start + count - 1`` of :attr:`table`, to be
         filled in place; then call :meth:`record_rows` with ``values=None``."""
-        return self.table[start:start + count]
+        return self._writable()[start:start + count]
 
     def record_rows(self, index, values, state):
         """Store whole :attr:`table` rows at grid ``index``.
@@ -265,7 +314,7 @@ class Recorder:
         """
         rows = self._rows(index)
         if values is not None:
-            self.table[rows] = values
+            self._writable()[rows] = values
         self._mark(rows, state)
 
 

@@ -269,6 +269,8 @@ class EventExact(Integrator):
         sub = self.substeps
         self._histories = getattr(recorder, "histories", True)
         self._columns = recorder.columns if self._histories else None
+        if self._histories and hasattr(recorder, "write_in_order"):
+            recorder.write_in_order()  # every output once, in time order
         self._propagators = {}  # their observation rows belong to this recorder
         last = (system.scenario.run.sample_count - 1) * sub  # internal index of the end
         end_time = last * h
