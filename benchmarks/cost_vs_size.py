@@ -24,7 +24,6 @@ Writes ``cost_vs_size.json`` and the log-log figure ``cost_vs_size.png`` to
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path

@@ -36,8 +36,8 @@ import cost_vs_size  # noqa: E402
 from galerkin import paper_scenario, simulate  # noqa: E402
 from galerkin.output import save_figure, write_json  # noqa: E402
 from galerkin.threads import single_threaded_blas  # noqa: E402
-from verification.benchmark import (best_time, contact_loss_error, draw_work_precision,  # noqa: E402
-                                    solve_ivp_reference, work_precision)
+from verification.benchmark import (  # noqa: E402
+    best_time, contact_loss_error, draw_work_precision, solve_ivp_reference, work_precision)
 
 TARGETS = {"event_full_s": 15e-3, "ratio_solve_ivp": 100.0, "switch_agreement_s": 1e-12,
            "event_summary_s": 3e-3}

@@ -163,7 +163,6 @@ def road_eigenpairs(system, state):
     coupling = _Coupling(system, state)
     mass, damping, stiffness = (coupling.road_mass, coupling.road_damping,
                                 coupling.road_stiffness)
-    nr = mass.size
     plus, minus = _decoupled_poles(mass, damping, stiffness)
     complex_pair = np.abs(plus.imag) > 1e-12 * np.abs(plus)
     critical = np.abs(plus - minus) <= 1e-8 * np.maximum(np.abs(plus), 1.0)
@@ -212,8 +211,7 @@ def road_eigenpairs(system, state):
     s_left = np.linalg.solve(np.swapaxes(s_matrix, 1, 2), h_k[:, :, None])[:, :, 0]
     right = np.empty((mu.size, n), dtype=complex)
     left = np.empty((mu.size, n), dtype=complex)
-    for out, rows, columns, s in ((right, coupling.h, coupling.g, s_right),
-                                  (left, coupling.g, coupling.h, s_left)):
+    for out, rows, s in ((right, coupling.h, s_right), (left, coupling.g, s_left)):
         load = s @ rows                       # (K, n): sum_j s_j (row_j)
         out[:, :4] = tau[:, None] * np.einsum("kij,kj->ki", vehicle_inverse, load[:, :4])
         out[:, 4:] = tau[:, None] * road_inverse * load[:, 4:]
@@ -274,7 +272,9 @@ def _times_mass_and_damping(system, state, w):
 
 
 def modal_form(system, state, matrix):
-    """The :class:`ModalForm` of ``A(s)`` (``matrix``, :func:`~galerkin.augmented.augmented_matrix`).
+    """The :class:`ModalForm` of ``A(s)``.
+
+    ``matrix`` is ``A(s)`` (:func:`~galerkin.augmented.augmented_matrix`).
 
     Raises
     ------

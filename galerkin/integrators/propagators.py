@@ -138,7 +138,7 @@ class Propagator:
         return None
 
     def output_offsets(self, first):
-        """Offsets from a block start of its output instants: ``first, first + stride, .. <= block``."""
+        """Offsets of a block's output instants: ``first, first + stride, .. <= block``."""
         return np.arange(first, self.block + 1, self.stride)
 
 
