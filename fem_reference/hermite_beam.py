@@ -8,7 +8,7 @@ their values carry a round-off of about ``eps (|s| / h_s)^3`` (``h_s`` the
 element length in ``s``); centring halves ``max |s|`` and cuts this error
 eightfold. Measured against the textbook element matrices: the mass (Gram)
 matrix is accurate to 2e-11 relative at 64 elements, 2e-9 at 256, 1e-7 at
-1024 and 1e-5 at 4096; the bending matrix to 1e-12 at all of these (MODEL_NOTES 5;
+1024 and 1e-5 at 4096; the bending matrix to 1e-12 at all of these (docs/model.md §5;
 ``tests/test_fem_roundoff.py``). On meshes finer than about 1000 elements
 the conditioning of the fourth-order operator limits the accuracy of
 solves more than these matrix errors do.

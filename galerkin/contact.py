@@ -11,7 +11,7 @@ tyre force is ``F_Lj = s_j Qbar_j = max(0, Qbar_j)`` (Eq. 5). Because of the
 damper, contact can (re)start while ``dz_j < 0``.
 
 Contact length and pressure are outputs only: they never change the motion
-(MODEL_NOTES 2.2).
+(docs/model.md §2.2).
 
 >>> float(verifying_value(800000.0, 62000.0, 0.01, -0.1))
 1800.0

@@ -159,7 +159,7 @@ class SimulationResult:
 
     @cached_property
     def contact_lengths(self):
-        """Contact length ``d_cj`` of each wheel (MODEL_NOTES 2.2), m."""
+        """Contact length ``d_cj`` of each wheel (docs/model.md §2.2), m."""
         return freeze(contact_length(self.scenario.vehicle.wheel_radius, self.tyre_deflection)
                       * (self.tyre_forces > 0))
 

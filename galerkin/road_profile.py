@@ -19,7 +19,7 @@ gives the same numbers as before it was one). Sampled profiles are in
 :mod:`galerkin.road_profile_measured` (a CSV file) and
 :mod:`galerkin.road_profile_iso` (ISO 8608 random roads).
 
-Bump order (MODEL_NOTES 2.4): the first bump starts at ``x0 = V t0``. With
+Bump order (docs/model.md §2.4): the first bump starts at ``x0 = V t0``. With
 ``offset > 0`` the right bump comes first and the left one ``offset`` metres
 later; with ``offset < 0`` the left one comes first. This follows the paper's
 example ("a single bump on the right track and another one on the left", with

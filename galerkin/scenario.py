@@ -72,7 +72,7 @@ class Vehicle(Record):
     pressure_distribution : str
         Pressure law along the contact length, one of
         :data:`PRESSURE_DISTRIBUTIONS`. It affects reported pressures only,
-        never the motion (MODEL_NOTES 2.2).
+        never the motion (docs/model.md §2.2).
     """
 
     body_mass: float = 2150.0

@@ -28,6 +28,7 @@ from .scenario import Scenario, paper_scenario
 from .stability import (UnstableDiscretisationError, UnstableDiscretisationWarning,
                         check_discretisation)
 from .static import static_state
+from .summary import SimulationSummary, SummaryRecorder, check_record
 from .system import CoupledSystem
 from .threads import single_threaded_blas
 from .validation import check_finite_arrays, check_guard_precision, flag, name_value, plain_value
@@ -62,7 +63,8 @@ def integrator_option_names(integrator):
 
 def simulate(scenario=None, *, road="galerkin", integrator="event", separation=True,
              full_history=None, progress=False, tyre_reading="centre",
-             check_stability=True, allow_unstable=False, allow_unresolved=False, **options):
+             check_stability=True, allow_unstable=False, allow_unresolved=False,
+             record="full", **options):
     """Simulate the half-car on the road from its static state.
 
     In the spirit of :func:`scipy.integrate.solve_ivp`: one call, a scenario
@@ -106,17 +108,25 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
         :class:`~galerkin.errors.UnresolvedTimeStepWarning`. Without it the
         run is refused with :class:`~galerkin.errors.UnresolvedTimeStepError`.
         ``event-implicit`` without ``substeps`` chooses them itself.
+    record : {"full", "summary"}
+        ``"full"`` (default): the output histories, a :class:`SimulationResult`.
+        ``"summary"``: only the summary quantities, a
+        :class:`~galerkin.summary.SimulationSummary` (switches, separation
+        intervals, contact-loss times, peaks on the output grid). The event
+        integrator then forms no histories (its switch instants and peaks are
+        bit-identical to the full run's); the other integrators run in full
+        and reduce the result.
     **options
         The road model's options - for ``"galerkin"`` ``modes`` (``N``,
         default 5) and ``basis`` (``"odd"``, the paper's, or ``"full"``, the
-        complete sine basis; MODEL_NOTES 2.1), for ``"fem"`` ``elements``
+        complete sine basis; docs/model.md §2.1), for ``"fem"`` ``elements``
         (default :data:`fem_reference.road_model_fem.DEFAULT_ELEMENTS`) -
         and the integrator's (e.g. ``substeps`` for ``"event"``,
         ``spectral_radius`` for ``"event-implicit"``); see :func:`split_options`.
 
     Returns
     -------
-    SimulationResult
+    SimulationResult or SimulationSummary
         ``integrator["stability_check"]`` records the stability check,
         ``integrator["resolution"]`` the resolution guard's decision
         (``decision``, ``reason``, ``suggested_time_step_s``, ...).
@@ -181,7 +191,9 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
                 f"an option of the {chosen!r} integrator ({', '.join(allowed) or 'none'})"
                 + (f" or of road model {road!r} ({', '.join(sorted(road_option_names(road)))})"
                    if isinstance(road, str) else ""))
-    check_history_memory(system, full_history)
+    summary_only = check_record(record) == "summary"
+    if not summary_only:
+        check_history_memory(system, full_history)
     if chosen == "event-implicit" and "substeps" not in integrator_options:
         decision = resolution_decision(system, chosen)
         integrator_options["substeps"] = decision["substeps"]
@@ -191,11 +203,23 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
         decision = resolution_decision(system, chosen, getattr(stepper, "substeps", None)
                                        if chosen == "event-implicit" else None)
     decision = _apply_resolution(decision, chosen, scenario, allow_unresolved)
-    recorder = Recorder(system, full_history=full_history)
+    recorder = SummaryRecorder(system) if summary_only and getattr(
+        stepper, "records_summary", False) else Recorder(system, full_history=full_history)
     # The integrators work with many small products; multithreaded BLAS only
     # adds overhead there (and slows them badly on a loaded machine).
     with single_threaded_blas():
         switches = stepper.run(recorder)
+    end_time = float((scenario.run.sample_count - 1) * scenario.run.time_step)
+    intervals = separation_intervals(switches, (1, 1), end_time)
+    updated = after_run(decision, chosen, intervals)
+    if updated["decision"] != decision["decision"]:
+        warnings.warn(f"resolution guard: {updated['reason']}", UnresolvedTimeStepWarning,
+                      stacklevel=2)
+    settings = dict(stepper.settings(), requested=integrator, stability_check=check,
+                    resolution=updated)
+    if isinstance(recorder, SummaryRecorder):
+        check_finite_arrays(scenario, {"switch instants": [s.time for s in switches]})
+        return recorder.summary(scenario, road_model, settings, initial, switches)
     check_finite_arrays(
         scenario, {"coordinates": recorder.coordinates, "velocities": recorder.velocities,
                    "accelerations": recorder.accelerations,
@@ -204,22 +228,16 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
                    "tyre deflection": recorder.tyre_deflection,
                    "switch instants": [switch.time for switch in switches]},
         times=recorder.times)
-    intervals = separation_intervals(switches, (1, 1), float(recorder.times[-1]))
-    updated = after_run(decision, chosen, intervals)
-    if updated["decision"] != decision["decision"]:
-        warnings.warn(f"resolution guard: {updated['reason']}", UnresolvedTimeStepWarning,
-                      stacklevel=2)
-    return SimulationResult(
+    result = SimulationResult(
         scenario=scenario, road=road_model, separation=system.separation,
-        integrator=dict(stepper.settings(), requested=integrator, stability_check=check,
-                        resolution=updated),
-        static=initial, times=recorder.times,
+        integrator=settings, static=initial, times=recorder.times,
         coordinates=recorder.coordinates, velocities=recorder.velocities,
         accelerations=recorder.accelerations, verifying_values=recorder.verifying,
         contact_states=recorder.state, road_deflection=recorder.road_deflection,
         tyre_deflection=recorder.tyre_deflection, switches=switches,
         separation_intervals=intervals,
     )
+    return SimulationSummary.from_result(result) if summary_only else result
 
 
 def _apply_resolution(decision, integrator, scenario, allow_unresolved):

@@ -2,7 +2,7 @@
 
 ``K(1, 1) q_0 = F_0`` with ``r = r' = 0``. The paper's Eq. (50) sets
 ``s_1 = s_2 = 0`` at ``t = 0``, which contradicts step 6 of Sec. 3.4 and
-Eq. (52) (MODEL_NOTES 2.3): with both wheels off the vehicle would have no
+Eq. (52) (docs/model.md §2.3): with both wheels off the vehicle would have no
 equilibrium. Both wheels are in contact here, as Eq. (52) requires.
 
 Equation (52), which follows from the free-body diagrams alone, is the check:

@@ -1,7 +1,7 @@
 """Natural frequencies of the cubic-Hermite FE road against the exact PDE values.
 
 Exact: ``omega_n^2 = (k_S + (E I / b_B) (n pi / L)^4) / (rho h_B)`` for the
-simply supported beam on a Kelvin foundation (MODEL_NOTES 3;
+simply supported beam on a Kelvin foundation (docs/model.md §3;
 :func:`verification.references.beam_frequencies`). The FE rows are
 per unit length (``K = E I B + k_S b_B G``, ``M = rho h_B b_B G``); the ratio
 is the same.

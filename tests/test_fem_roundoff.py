@@ -2,7 +2,7 @@
 
 Two round-off sources were measured on the paper's beam (double precision):
 
-1. **The element's global monomial basis** (MODEL_NOTES 5): the assembled
+1. **The element's global monomial basis** (docs/model.md §5): the assembled
    Gram matrix ``int phi_i phi_j dy`` deviates from the textbook consistent
    mass matrix by 2.4e-11 (relative to its largest entry) at 64 uniform
    elements, 2.5e-9 at 256, 1.3e-7 at 1024 and 1.2e-5 at 4096: growth like

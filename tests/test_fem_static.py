@@ -3,7 +3,7 @@
 References, both independent of the FE code:
 
 * Hetenyi's closed form for a simply supported beam on a Winkler foundation
-  under a midspan point load (MODEL_NOTES 3), and
+  under a midspan point load (docs/model.md §3), and
 * the complete sine series, which is the exact static solution for any load
   (the modal quantities come from ``galerkin_road(..., basis="full")``; the
   series is summed to N = 4000 terms and its tail checked; N = 20000 is out
@@ -98,7 +98,7 @@ def hetenyi_midspan(load):
 
 
 def test_hetenyi_formula_matches_point_load_sine_series():
-    """Sanity of the reference itself: equal to 2e-14 (MODEL_NOTES 3)."""
+    """Sanity of the reference itself: equal to 2e-14 (docs/model.md §3)."""
     load, ei, k = 1.0e5, BEAM.young_modulus * BEAM.second_moment, \
         BEAM.foundation_stiffness * BEAM.width
     n = np.arange(1, 200001)

@@ -170,7 +170,7 @@ def bump(t, h, l, start):
 
 
 # With d = +1 m the right bump (h_2, l_2) starts at x_0 = V t_0, the left one
-# (h_1, l_1) d later (MODEL_NOTES 2.4; the paper's "right track and another
+# (h_1, l_1) d later (docs/model.md §2.4; the paper's "right track and another
 # one on the left").
 RIGHT_START = P["V"] * P["t_0"]
 LEFT_START = RIGHT_START + P["d"]
@@ -291,7 +291,7 @@ def test_static_positions_galerkin_road_closed_form(scenario, basis):
 # Matrices and excitation of Eqs. (43)-(47)
 # ---------------------------------------------------------------------------
 def test_I0_cancels_in_mu():
-    """MODEL_NOTES 2.2: beta_k is proportional to I_0 and mu_k = s beta_k/(I_0 b_L),
+    """docs/model.md §2.2: beta_k is proportional to I_0 and mu_k = s beta_k/(I_0 b_L),
     so mu does not depend on I_0. Here I_0 = (I_0/d_c) d_c for each pressure
     law with the static contact length d_c = 2 sqrt(2 r_w dz - dz^2),
     dz = 13783.05/8e5 m, and some arbitrary values: mu agrees to round-off."""
@@ -390,7 +390,7 @@ def test_stiffness_and_damping_matrices_equation_47(scenario, basis, state):
 
 
 def test_odd_basis_sees_both_wheels_alike(scenario):
-    """MODEL_NOTES 2.1: with the paper's odd basis chi^(1) = chi^(2), so in the
+    """docs/model.md §2.1: with the paper's odd basis chi^(1) = chi^(2), so in the
     state (1, 0) the roll row still couples, but K[2, 4+l] for (1, 0) equals
     that for (0, 1): the road cannot tell which wheel is loaded."""
     system = CoupledSystem(scenario, galerkin_road(scenario, P["N"], "odd"))
@@ -550,7 +550,7 @@ def test_bump_profile_and_slope(scenario):
 
 def test_kink_times_right_bump_first(scenario):
     """d = +1 m, V = 10/3.6 m/s, t0 = 0.5 s: right bump on [0.5, 0.5 + 0.8/V = 0.788],
-    left bump on [0.5 + 1/V = 0.86, 0.86 + 0.75/V = 1.13] (MODEL_NOTES 2.4)."""
+    left bump on [0.5 + 1/V = 0.86, 0.86 + 0.75/V = 1.13] (docs/model.md §2.4)."""
     np.testing.assert_allclose(scenario.profile.kink_times(), KINKS, rtol=1e-13)
     prof = scenario.profile
     assert prof.height(0.6)[1] > 0 and prof.height(0.6)[0] == 0  # right first
@@ -597,7 +597,7 @@ def test_single_track_and_speed_bump_constructors():
 
 
 # ---------------------------------------------------------------------------
-# Contact law, Eqs. (5)-(6), and contact length / pressure (MODEL_NOTES 2.2)
+# Contact law, Eqs. (5)-(6), and contact length / pressure (docs/model.md §2.2)
 # ---------------------------------------------------------------------------
 def test_contact_law_functions():
     kL, cL = P["k_L"], P["c_L"]
@@ -636,7 +636,7 @@ def pressure_runs():
 
 
 def test_pressure_distribution_does_not_change_the_motion(pressure_runs):
-    """MODEL_NOTES 2.2: I_0 cancels, so the four laws give bit-identical motion."""
+    """docs/model.md §2.2: I_0 cancels, so the four laws give bit-identical motion."""
     ref = pressure_runs["cosine"]
     assert len(ref.switches) > 0  # separation does happen in this window
     for name, run in pressure_runs.items():

@@ -524,7 +524,7 @@ def test_full_width_speed_bump_gives_no_roll(scenario, choice):
 
 @given(scenario=S.scenarios(), modes=st.integers(1, 10))
 def test_odd_basis_deflects_equally_under_both_wheels(scenario, modes):
-    """MODEL_NOTES 2.1: every odd mode is symmetric about L/2, so with the
+    """docs/model.md §2.1: every odd mode is symmetric about L/2, so with the
     paper's basis w(y_D1) = w(y_D2) at all times, whatever the bumps (even
     with one wheel in the air). Measured <= 1.1e-15 relative; band 1e-12."""
     result = run(scenario, basis="odd", modes=modes)
@@ -579,7 +579,7 @@ def test_full_basis_exhibit_differs_where_odd_basis_cannot():
 @settings(max_examples=S.examples(0.5))
 @given(scenario=S.scenarios(), choice=galerkin_choices)
 def test_pressure_law_does_not_change_the_motion(scenario, choice):
-    """MODEL_NOTES 2.2: I_0 cancels from the load, so the four pressure laws
+    """docs/model.md §2.2: I_0 cancels from the load, so the four pressure laws
     give bit-identical motion; the reported pressures scale as 1 / (I_0/d_c)."""
     basis, modes = choice
     results = {}
@@ -761,7 +761,7 @@ def test_flat_road_stays_in_static_equilibrium(scenario, road, separation):
 #
 # F_j r_j' is the work of the road input, F_j dz_j' the work absorbed by the
 # tyre (in contact F dz' = d/dt (k_L dz^2 / 2) + c_L dz'^2: its spring and
-# damper), the last term the patch mismatch (MODEL_NOTES 2.6), which vanishes
+# damper), the last term the patch mismatch (docs/model.md §2.6), which vanishes
 # as b_L -> 0 (<sin>_patch = chi sinc(k b_L / 2)), and identically for the
 # patch-mean reading.
 #
@@ -1058,10 +1058,10 @@ def test_work_energy_identity_converges_and_needs_the_mismatch_term():
        reading=st.sampled_from(["patch-mean", "centre"]))
 def test_galerkin_and_fem_roads_agree_bilateral(scenario, elements, reading):
     """Separation off (the linear problem, where both are convergent
-    discretisations of the same PDE, MODEL_NOTES 3): the FE road
+    discretisations of the same PDE, docs/model.md §3): the FE road
     (event-implicit generalized-alpha, 4 substeps) and the complete sine basis
     (N = 40, exact propagation) agree, with the same tyre reading. With the
-    paper's centre reading many FE meshes are unstable (MODEL_NOTES 2.7) and
+    paper's centre reading many FE meshes are unstable (docs/model.md §2.7) and
     ``simulate`` refuses them; such an example falls back to the patch-mean
     reading, which is passive for every mesh.
 
@@ -1071,7 +1071,7 @@ def test_galerkin_and_fem_roads_agree_bilateral(scenario, elements, reading):
       5e-6 (E = 32..64) of the excursion, either reading; measured up to
       5.4e-5 over 100 generated scenarios; band 3e-4;
     * verifying values: paper 0.7..2.5 %, measured up to 4.5 % (the FE road's
-      spurious high modes seen by the tyre damper, MODEL_NOTES 4); band 15 %
+      spurious high modes seen by the tyre damper, docs/model.md §4); band 15 %
       of their dynamic range."""
     if fem_available() is None:
         pytest.skip("fem_reference.road_model_fem.fem_road does not build yet")

@@ -113,7 +113,7 @@ def test_patch_mean_coupling_is_symmetric_after_row_scaling(road):
 
 
 def test_patch_mean_moves_the_static_state_by_under_a_micrometre():
-    """MODEL_NOTES 2.7: measured 0.82 um (body and axle bounce), Galerkin full N = 40
+    """docs/model.md §2.7: measured 0.82 um (body and axle bounce), Galerkin full N = 40
     (0.875 um converged: N = 200 and FE 128 agree)."""
     road = galerkin_road(SCENARIO, 40, "full")
     centre = static_state(_system(road)).coordinates

@@ -6,9 +6,9 @@ the sine series with the complete basis ``sin(n pi y / L)`` (growing ``N``,
 (growing element count ``E``, :mod:`fem_reference`). For the linear,
 always-in-contact problem the complete sine series is an exact modal
 decomposition of the beam, so both must converge to the same solution
-(MODEL_NOTES 3); with unilateral tyres only the switch instants can separate
+(docs/model.md §3); with unilateral tyres only the switch instants can separate
 them. The study measures how close they get, finds what limits the
-agreement, and quantifies the paper's odd-basis defect (MODEL_NOTES 2.1)
+agreement, and quantifies the paper's odd-basis defect (docs/model.md §2.1)
 against both.
 
 Two integrators are involved and must be kept apart:
@@ -1097,7 +1097,7 @@ def _bonded_checks(setting, bonded):
         Check("separation off: vehicle coordinates, FEM E=%d vs Galerkin N=%d exact"
               % (finest_bonded, setting.finest_modes), fem.vehicle_vs_exact, -math.inf, 2e-5,
               "relative",
-              "Measured 5.9e-6 (6.2e-6 against N = 80; MODEL_NOTES 4: ~1e-6); the same as "
+              "Measured 5.9e-6 (6.2e-6 against N = 80; docs/model.md §4: ~1e-6); the same as "
               "generalized-alpha on the "
               "Galerkin road itself (time-integration floor at dt = 1e-4 s); band 3x."),
         Check("separation off: max |dQbar| FEM E=%d vs Galerkin exact is the integrator's "
@@ -1107,7 +1107,7 @@ def _bonded_checks(setting, bonded):
               "that of the Galerkin road integrated by the same generalized-alpha scheme."),
         Check("separation off: max |dQbar| FEM finest vs Galerkin exact", fem.qbar_vs_exact,
               500.0, 5000.0, "N", "Measured 1.7 kN right after the bump edges while the "
-              "vehicle coordinates agree to 6e-6: the kN-level difference of MODEL_NOTES 4."),
+              "vehicle coordinates agree to 6e-6: the kN-level difference of docs/model.md §4."),
         Check("separation off: share of that dQbar seen by the tyre damper", fem.damper_share,
               0.9, 1.0, "", "Measured > 0.99: the spring part k_L d(dz) is a few N; the rest "
               "is c_L times the road's point-velocity difference."),
@@ -1311,7 +1311,7 @@ def _mesh_stability_section(setting, eigenvalues, bonded):
          "abs_eigenvalue_rad_s", "max_re_patch_mean_reading_1_per_s"],
         rows,
         note=("Mesh rule of fem_reference.mesh; the tyre reads the patch-centre node while "
-              "its force is spread over the patch (MODEL_NOTES 2.7). Positive real part = "
+              "its force is spread over the patch (docs/model.md §2.7). Positive real part = "
               "a mode that grows (the complete sine basis: "
               f"{by_model[('galerkin', setting.finest_modes)][0]:.3f} 1/s at "
               f"N = {setting.finest_modes})."))
@@ -1321,7 +1321,7 @@ def _mesh_stability_section(setting, eigenvalues, bonded):
                   "The finest meshes are stable (-1.36 1/s, the vehicle's slowest mode); some "
                   "meshes of 40-80 elements are not (table cross_model_fem_stability).")
     text = ("**FE meshes that are unstable.** With the tyre reading the patch-centre node and "
-            "loading the whole patch the coupling is not symmetric (MODEL_NOTES 2.6-2.7). "
+            "loading the whole patch the coupling is not symmetric (docs/model.md §2.6-2.7). "
             + _instability_text(setting, eigenvalues, bonded))
     return Section(text=text, tables=(table,), checks=(check,))
 

@@ -1,4 +1,4 @@
-"""Invariance of the motion to the contact pressure law (MODEL_NOTES 2.2).
+"""Invariance of the motion to the contact pressure law (docs/model.md §2.2).
 
 The load coefficient of the paper is ``mu = s beta / (I_0 b_L)`` with
 ``beta`` proportional to ``I_0``: the contact length and the pressure law
@@ -66,7 +66,7 @@ def pressure_law_section(scenario):
                    "loss_right_s", "peak_pressure_Pa"], [c[2] for c in comparisons])
     text = ("The paper's load coefficient `mu = s beta / (I_0 b_L)` contains `I_0` in "
             "`beta` as well: it cancels, so the contact length `d_c` and the pressure law "
-            "have no effect on the motion (MODEL_NOTES 2.2). The solver cancels it "
+            "have no effect on the motion (docs/model.md §2.2). The solver cancels it "
             "analytically (no 0/0 when the contact length is zero), and the four laws give "
             "bit-identical motion; only the reported pressure amplitude differs, by the "
             "ratio `I_0/d_c` of each law.")

@@ -5,7 +5,7 @@ fixed-step procedure at dt = 1e-4 s. This study reports the total time of
 losing contact per wheel for that model, with its numerical uncertainty
 (time integration and modal truncation), next to the corrected model
 (complete sine basis, converged in N, and the FE road), and a table of the
-interpretations made where the paper is ambiguous (MODEL_NOTES 2) with the
+interpretations made where the paper is ambiguous (docs/model.md §2) with the
 effect of the alternative on the results.
 
 :func:`run_example` makes the runs every section shares; each section
@@ -164,7 +164,7 @@ def interpretation_rows(runs):
     left_first = simulate(scenario.replace(offset=-scenario.profile.offset))
     standard_g = simulate(scenario.replace(gravity=9.80665))
     return [
-        ["Sine basis (MODEL_NOTES 2.1)", "odd sin((2l-1) pi y/L), as published (default)",
+        ["Sine basis (docs/model.md §2.1)", "odd sin((2l-1) pi y/L), as published (default)",
          f"complete basis sin(n pi y/L), N = {full_finest}", effect(runs.full_runs[full_finest])],
         ["Contact length and pressure law (2.2)", "cancelled analytically",
          "any of the four laws of Fig. 4", "none: bit-identical motion (invariance study)"],
@@ -203,7 +203,7 @@ def observations_section(runs):
         Check("odd basis: road deflection equal under both wheels (max difference)",
               float(np.abs(separated.road_deflection[:, 0]
                            - separated.road_deflection[:, 1]).max()),
-              0.0, 1e-15, "m", "MODEL_NOTES 2.1: every odd mode is symmetric about L/2"),
+              0.0, 1e-15, "m", "docs/model.md §2.1: every odd mode is symmetric about L/2"),
         Check("separation reduces the peak body acceleration (paper, Sec. 4 b)",
               peak_separated / peak_bonded, 0.0, 1.0,
               note="the paper's observation: amplitudes are larger without separation"),

@@ -206,7 +206,7 @@ def self_similar_nodes(scenario, factor):
 def dynamic_run(scenario, **options):
     """Run :func:`galerkin.simulate` and extract the dynamic QoIs.
 
-    Unstable discretisations (the FE road on some meshes, MODEL_NOTES 2.7)
+    Unstable discretisations (the FE road on some meshes, docs/model.md §2.7)
     are integrated anyway: the study reports what they do, and the stability
     check that :func:`~galerkin.simulate` runs is recorded with the QoIs.
 
@@ -1257,8 +1257,8 @@ def _fe_level_table(inputs, dynamics, fe):
          f"RMS dF vs complete N = {plan.full_modes[-1]} (exact propagation), N",
          "max Re(lambda), 1/s", "frequency of that mode, rad/s", "its contact state",
          "switches with rho_inf = 1"], rows,
-        note="Positive max Re(lambda): the FE coupled system has a growing mode (MODEL_NOTES "
-             "2.7: the tyre damper reads the patch-centre velocity but loads the patch). "
+        note="Positive max Re(lambda): the FE coupled system has a growing mode (docs/model.md "
+             "§2.7: the tyre damper reads the patch-centre velocity but loads the patch). "
              "'-' in the last column: not run in the quick study.")
 
 
@@ -1325,7 +1325,7 @@ def _fe_stability_text(plan, fe):
             "system has a growing mode on the " + ", ".join(str(e) for e in unstable)
             + "-element mesh" + ("es" if len(unstable) > 1 else "")
             + f" (max Re(lambda) up to {max(growth):.1f} 1/s) - the patch-centre reading of "
-            "MODEL_NOTES 2.7. It is integrated here anyway (`allow_unstable=True`): at "
+            "docs/model.md §2.7. It is integrated here anyway (`allow_unstable=True`): at "
             "dt = 1e-4 s the integrator's numerical damping (rho_inf < 1) suppresses the "
             "growing mode.")
     else:

@@ -1,7 +1,7 @@
 """Stability of the coupled system: where the centre-vs-patch mismatch makes it unstable.
 
 The paper reads the tyre deflection at the patch centre and spreads the tyre
-force over the patch (MODEL_NOTES 2.6-2.7). This study computes the
+force over the patch (docs/model.md §2.6-2.7). This study computes the
 eigenvalues of the coupled first-order system (:mod:`galerkin.stability`) for
 every contact state, for the sine bases against N and for the FE road against
 its element count, with the paper's centre reading and with the
@@ -302,7 +302,7 @@ def _sine_section(scenario, sine):
         Check("sine bases, centre reading: largest real part over N and states",
               max(sine.max_real_part["centre"]), -np.inf, -1.0, "1/s",
               f"N = {sine.levels[0]}..{sine.levels[-1]}, odd and full; measured -1.3619 (the "
-              "body-roll mode): stable, as MODEL_NOTES 2.7 states"),
+              "body-roll mode): stable, as docs/model.md §2.7 states"),
         Check("sine modes: foundation rate + least possible tyre damping (all n)",
               alpha + sine.analytic["lower_bound"], 0.0, np.inf, "1/s",
               "closed form 24 - 6.39 = 17.6 > 0: no sine mode of any N can be destabilised "
@@ -482,11 +482,11 @@ def _effect_section(scenario, effect):
                "max_tyre_force_difference_N", "relative_to_static_tyre_force", "fe_switches",
                "galerkin_switches"], agreement_rows,
               note="The FE road's extra switches are spurious brief separations at the first "
-                   "lift-off, driven by its high modes through the tyre damper (MODEL_NOTES 4); "
+                   "lift-off, driven by its high modes through the tyre damper (docs/model.md §4); "
                    "the patch-mean reading removes most of them."))
     checks = (
         Check("patch-mean reading: static vehicle shift", static_shift, 0.0, 1e-6, "m",
-              "MODEL_NOTES 2.7: under 1 micrometre"),
+              "docs/model.md §2.7: under 1 micrometre"),
         Check("paper's model (odd N = 5): contact-loss time change from the reading",
               paper_model_change, 0.0, 1e-5, "s",
               "the paper's own results are unaffected (measured 1e-6 s)"),

@@ -22,6 +22,18 @@ MAX_SWITCHES = 200000
 """A run with more contact switches than this is stopped with an error."""
 
 
+def _read_only_signs():
+    """``{state: sign array}``, shared and read-only."""
+    signs = {}
+    for state in ((1, 1), (1, 0), (0, 1), (0, 0)):
+        signs[state] = np.where(np.array(state) == 1, 1.0, -1.0)
+        signs[state].flags.writeable = False
+    return signs
+
+
+_SIGNS = _read_only_signs()
+
+
 @dataclass(frozen=True)
 class Switch:
     """One change of contact state.
@@ -58,8 +70,11 @@ class ContactTracker:
 
     @property
     def sign(self):
-        """+1 for wheels in contact, -1 for separated ones: ``sign * Qbar < 0`` triggers."""
-        return np.where(np.array(self.state) == 1, 1.0, -1.0)
+        """+1 for wheels in contact, -1 for separated ones: ``sign * Qbar < 0`` triggers.
+
+        A shared read-only array per state (the detection asks for it at every step).
+        """
+        return _SIGNS[self.state]
 
     def flip(self, t, wheel):
         """Switch ``wheel`` at instant ``t`` (s)."""
@@ -92,12 +107,18 @@ class ContactTracker:
         rates_for_state : callable, optional
             ``rates_for_state(state)`` gives the rates after a flip.
         """
+        values = [float(v) for v in values]
         for _ in range(2 * CHATTER_COUNT + 2):
-            f, d = values * self.sign, rates * self.sign
-            wrong = (f < -tolerance) | ((np.abs(f) <= tolerance) & (d < 0.0))
-            if not wrong.any():
+            wrong = None
+            for j in range(2):  # plain floats: two wheels are not worth arrays
+                sign = 1.0 if self.state[j] == 1 else -1.0
+                f, d = sign * values[j], sign * float(rates[j])
+                if f < -tolerance or (abs(f) <= tolerance and d < 0.0):
+                    wrong = j
+                    break
+            if wrong is None:
                 return
-            self.flip(t, int(np.flatnonzero(wrong)[0]))
+            self.flip(t, wrong)
             if rates_for_state is not None:
                 rates = rates_for_state(self.state)
         raise ChatteringError(t, "left or right", 2 * CHATTER_COUNT + 2, 0.0)
@@ -113,8 +134,11 @@ class Recorder:
 
     Integrators call :meth:`record` with the coordinates, rates and
     accelerations at grid indices (one sample or a block) and the contact
-    state that holds there. Verifying values are computed here from the
-    recorded state, so both integrators report them identically.
+    state that holds there; the verifying values and deflections are
+    computed here from the recorded state, so every integrator reports them
+    identically. An integrator that can evaluate linear functions of its
+    state cheaply (the event integrator) may instead write whole rows of
+    :attr:`table` (:meth:`table_rows`, :meth:`record_rows`).
 
     Parameters
     ----------
@@ -122,7 +146,22 @@ class Recorder:
     full_history : bool or None
         Keep every coordinate (True), only the vehicle's (False) or decide by
         size (None: full up to :data:`AUTO_FULL_HISTORY_SIZE` coordinates).
+
+    Attributes
+    ----------
+    table : ndarray, shape (K, width)
+        Every recorded float history, one row per output instant, columns as
+        :attr:`columns` says; ``coordinates``, ``velocities``,
+        ``accelerations`` (the first :attr:`stored` coordinates), ``verifying``,
+        ``tyre_deflection`` and ``road_deflection`` are views of it.
+    columns : dict
+        Name -> slice of the table's columns.
+    state : ndarray, shape (K, 2) of int8
+        The contact state holding at each instant.
     """
+
+    histories = True
+    """The integrator forms the output histories (a summary recorder has False)."""
 
     def __init__(self, system, full_history=None):
         self.system = system
@@ -132,16 +171,68 @@ class Recorder:
         if full_history is None:
             full_history = system.size <= AUTO_FULL_HISTORY_SIZE
         self.stored = system.size if full_history else 4
-        self.coordinates = np.zeros((count, self.stored))
-        self.velocities = np.zeros((count, self.stored))
-        self.accelerations = np.zeros((count, self.stored))
-        self.verifying = np.zeros((count, 2))
+        # the verifying values just before the accelerations: with the body
+        # acceleration they are three adjacent columns (the event integrator
+        # writes those three from its detection rows)
+        widths = {"coordinates": self.stored, "velocities": self.stored, "verifying": 2,
+                  "accelerations": self.stored, "tyre_deflection": 2, "road_deflection": 2}
+        self.columns, start = {}, 0
+        for name, width in widths.items():
+            self.columns[name] = slice(start, start + width)
+            start += width
+        self._shape = (count, start)
+        self._table = None
+        self._in_order = False
         self.state = np.zeros((count, 2), dtype=np.int8)
-        self.road_deflection = np.zeros((count, 2))
-        self.tyre_deflection = np.zeros((count, 2))
         self.filled = 0
-        self._road = system.scenario.profile.samples(self.times)  # (2, 3, count)
+        self._road = None
         self._buffer = []
+
+    @property
+    def width(self):
+        """Columns of :attr:`table`."""
+        return self._shape[1]
+
+    def write_in_order(self):
+        """Promise to write every row once, in time order (the event integrator).
+
+        The table is then not cleared before it is written: 13 MB for the
+        paper's example, whose clearing took 0.7 ms - a twentieth of the run.
+        A row written out of order raises RuntimeError; rows left unwritten
+        at the end read as zeros, as without the promise.
+        """
+        if self._table is None:
+            self._table = np.empty(self._shape)
+            self._in_order = True
+
+    @property
+    def table(self):
+        """The table of histories (see the class docstring)."""
+        if self._table is None:
+            self._table = np.zeros(self._shape)
+        elif self._in_order and self.filled < self._shape[0]:
+            self._table[self.filled:] = 0.0  # never written: zeros, as a cleared table
+        return self._table
+
+    def _history(name):
+        def view(self):
+            return self.table[:, self.columns[name]]
+        view.__doc__ = f"``{name}`` history: a view of :attr:`table`."
+        return property(view)
+
+    coordinates = _history("coordinates")
+    velocities = _history("velocities")
+    accelerations = _history("accelerations")
+    verifying = _history("verifying")
+    tyre_deflection = _history("tyre_deflection")
+    road_deflection = _history("road_deflection")
+    del _history
+
+    def _road_samples(self, rows):
+        """Road heights and rates under the wheels at output ``rows``: (2, 3, k)."""
+        if self._road is None:
+            self._road = self.system.scenario.profile.samples(self.times)  # (2, 3, K)
+        return self._road[:, :, rows]
 
     def append(self, index, coordinates, velocities, accelerations, state):
         """Buffer one sample; samples reach :meth:`record` in vectorised chunks.
@@ -163,6 +254,25 @@ class Recorder:
                         np.array([item[2] for item in rows]),
                         np.array([item[3] for item in rows]), state)
 
+    @staticmethod
+    def _rows(index):
+        """Table rows of ``index``: a slice (consecutive samples copy fastest) or an int array."""
+        return index if isinstance(index, slice) else np.atleast_1d(
+            np.asarray(index, dtype=np.intp))
+
+    def _mark(self, rows, state):
+        """Store the contact state at ``rows`` and advance :attr:`filled`."""
+        self.state[rows] = np.asarray(state, dtype=np.int8)
+        if isinstance(rows, slice):
+            first, last = rows.start, rows.stop - 1
+        else:
+            first, last = int(rows.min()), int(rows.max())
+        if self._in_order and (first != self.filled or last - first + 1 != (
+                rows.stop - rows.start if isinstance(rows, slice) else rows.size)):
+            raise RuntimeError(f"internal error: outputs {first}..{last} written out of "
+                               f"order (next expected {self.filled})")
+        self.filled = max(self.filled, last + 1)
+
     def record(self, index, coordinates, velocities, accelerations, state):
         """Store samples at grid ``index`` (int or slice/array of ints).
 
@@ -171,24 +281,43 @@ class Recorder:
         q = np.atleast_2d(coordinates)
         v = np.atleast_2d(velocities)
         a = np.atleast_2d(accelerations)
-        # a slice (consecutive samples) copies fastest; other indices as arrays
-        rows = index if isinstance(index, slice) else np.atleast_1d(
-            np.asarray(index, dtype=np.intp))
+        rows = self._rows(index)
         system = self.system
-        road = self._road[:, :, rows]
+        road = self._road_samples(rows)
         deflection = q @ system.tyre_gradient.T + road[:, 0].T
         rate = v @ system.tyre_gradient.T + road[:, 1].T
-        self.coordinates[rows] = q[:, :self.stored]
-        self.velocities[rows] = v[:, :self.stored]
-        self.accelerations[rows] = a[:, :self.stored]
-        self.tyre_deflection[rows] = deflection
-        self.verifying[rows] = verifying_value(system.tyre_stiffness,
-                                               system.tyre_damping, deflection, rate)
-        self.road_deflection[rows] = q[:, 4:] @ system.reading_rows.T  # as the tyre reads it
-        self.state[rows] = np.asarray(state, dtype=np.int8)
-        last = (range(self.times.size)[rows][-1] if isinstance(rows, slice)
-                else int(rows.max()))
-        self.filled = max(self.filled, last + 1)
+        table, columns = self._writable(), self.columns
+        table[rows, columns["coordinates"]] = q[:, :self.stored]
+        table[rows, columns["velocities"]] = v[:, :self.stored]
+        table[rows, columns["accelerations"]] = a[:, :self.stored]
+        table[rows, columns["tyre_deflection"]] = deflection
+        table[rows, columns["verifying"]] = verifying_value(
+            system.tyre_stiffness, system.tyre_damping, deflection, rate)
+        # the road deflection as the tyre reads it
+        table[rows, columns["road_deflection"]] = q[:, 4:] @ system.reading_rows.T
+        self._mark(rows, state)
+
+    def _writable(self):
+        """The table for writing (allocated, the unwritten tail left alone)."""
+        if self._table is None:
+            self._table = np.zeros(self._shape)
+        return self._table
+
+    def table_rows(self, start, count):
+        """The (contiguous) rows ``start .. start + count - 1`` of :attr:`table`, to be
+        filled in place; then call :meth:`record_rows` with ``values=None``."""
+        return self._writable()[start:start + count]
+
+    def record_rows(self, index, values, state):
+        """Store whole :attr:`table` rows at grid ``index``.
+
+        ``values`` has shape (width,) or (k, width), columns as :attr:`columns`
+        (None: the rows were filled in place through :meth:`table_rows`).
+        """
+        rows = self._rows(index)
+        if values is not None:
+            self._writable()[rows] = values
+        self._mark(rows, state)
 
 
 class Progress:

@@ -8,19 +8,43 @@ Taylor data makes it autonomous:
     z = [q, q', 1, r_1, r_1', r_1'', r_2, r_2', r_2''],   z' = A(s) z,
 
 with ``(r_j'')' = 0`` (the layout and ``A(s)``: :mod:`galerkin.augmented`).
-So ``z(t + tau) = expm(A(s) tau) z(t)`` exactly (up to
-round-off in the matrix exponential, which, unlike an eigendecomposition,
-is unaffected by the rigid-body Jordan blocks of the state (0, 0)).
+So ``z(t + tau) = expm(A(s) tau) z(t)`` exactly. Two propagators form it
+(option ``propagation``):
 
-Stepping: the propagator of one internal step ``h = dt / substeps`` and its
-powers are computed once per contact state, and blocks of steps are taken
-with one matrix product. ``substeps`` is chosen so that ``omega_max h <=
-pi / 4`` (``omega_max``: the largest eigenvalue modulus of the system), so
-that a brief excursion of a verifying value cannot hide between two samples.
+``"expm"`` (:class:`~galerkin.integrators.propagators.DensePropagator`)
+    powers of the matrix exponential of one internal step: exact to
+    round-off for any ``A(s)``, the rigid-body Jordan blocks of a wheel off
+    the road included; setup ``O(m^3)``, ``m^2`` per recorded output.
+``"modal"`` (:class:`~galerkin.integrators.modal.ModalPropagator`)
+    the eigenbasis of each contact state, for the sine-series roads (whose
+    road modes couple only through the two wheels); the vehicle, the road
+    data and any strongly coupled mode form a small dense part propagated by
+    its matrix exponential (the rigid-body blocks are there); setup
+    ``O(n^2)``, ``O(n)`` per evaluated row.
+``"auto"`` (default)
+    ``"modal"`` for a diagonal road above a first-order size of
+    :data:`MODAL_SIZE`, else ``"expm"``.
 
-Switch detection: on each step the verifying values ``Qbar_j`` and their
-exact rates are known at both ends; a switch is flagged if the end value has
-the triggering sign, or if the cubic Hermite interpolant dips across zero and
+Stepping: the internal step is ``h = dt / substeps``. With ``"expm"``,
+``substeps`` is chosen so that ``omega_max h <= pi / 4`` (``omega_max``: the
+largest eigenvalue modulus of the system), so that a brief excursion of a
+verifying value cannot hide between two samples. With ``"modal"`` it is
+tied to what the tyres see (:meth:`EventExact._seen_rate`): the faster
+modes are left unresolved, their part of each verifying value is bounded
+at run time, and a step where it could hide a switch is searched on a grid
+that resolves every mode (:meth:`EventExact._guarded_trigger`). The
+integrator advances in chunks of up to :data:`MAX_CHUNK` internal steps
+(fewer after a switch, growing again), each evaluated in a few matrix
+products: first the *skeleton* - the verifying values ``Qbar_j``, their
+exact rates and the body acceleration at every internal step - on which
+the switches are detected; then, for a full run, the recorder's rows at
+the output instants up to the first switch. A summary-only run
+(``record="summary"``) skips the second part, and its switch instants are
+bit-identical to the full run's.
+
+Switch detection: on each step the verifying values and their exact rates
+are known at both ends; a switch is flagged if the end value has the
+triggering sign, or if the cubic Hermite interpolant dips across zero and
 the exact solution confirms it (the rules shared with ``event-implicit``:
 :mod:`galerkin.integrators.switching`). The instant is then found by Brent's
 method on the exact solution, to about 1e-15 s.
@@ -28,6 +52,12 @@ method on the exact solution, to about 1e-15 s.
 Road-slope jumps are stepped to exactly; there the road data are reset from
 the profile and any wheel whose verifying value jumped across zero switches
 at that instant.
+
+Recorded values: the verifying values and the body acceleration at the
+output instants are the skeleton's (``R P^i`` applied to a block start),
+the other coordinates, rates and accelerations are formed from the output
+states; the two agree to round-off, and a summary run reports the same
+peaks as the full run, bit for bit.
 
 Chattering (a wheel switching more than ``CHATTER_COUNT`` times within
 ``CHATTER_WINDOW`` s, which needs ``Qbar = 0`` and ``dQbar/dt = 0`` together)
@@ -42,17 +72,39 @@ import numpy as np
 import scipy.linalg as la
 from scipy.optimize import brentq
 
-from ..augmented import AugmentedLayout, augmented_matrix, verifying_rows
+from ..augmented import (AugmentedLayout, as_dense, augmented_matrix, observation_matrix,
+                         solve_with_mass, verifying_rows)
 from ..errors import ParameterError
+from ..stability.eigen import DENSE_LIMIT, eigenvalues
 from .base import Integrator
 from .common import ContactTracker, Progress
-from .switching import StepEnds, earliest_switch, hermite_dips
+from .modal import ModalPropagator, NoModalForm, diagonal_road, modal_form
+from .propagators import DensePropagator
+from .switching import StepEnds, earliest_switch, hermite_minimum, may_dip
 
 MAX_SUBSTEPS = 256
-BLOCK_FLOATS = 4_000_000  # memory budget of the stacked propagator powers
-MAX_BLOCK = 512  # steps per block
-POWERS_FLOPS = 20_000_000
+MIN_CHUNK = 256
+"""Fewest internal steps of the chunk after a switch (twice the steps to the
+switch; the chunk grows fourfold after each chunk without one, up to
+:data:`MAX_CHUNK`)."""
+MAX_CHUNK = 65536
+"""Most internal steps evaluated at once (bounds the work wasted past a switch)."""
 ROOT_RTOL = 4.0 * np.finfo(float).eps
+PROPAGATIONS = ("auto", "expm", "modal")
+"""Values of the ``propagation`` option (:mod:`galerkin.integrators.propagators`)."""
+
+TYRE_VISIBILITY = 1e-2
+"""Share of the tyres' view of the modes that the internal grid of the modal
+propagation must resolve (:meth:`EventExact._seen_rate`)."""
+MODAL_SIZE = 250
+"""First-order size ``2 (4 + n)`` above which ``propagation="auto"`` propagates in the
+eigenbasis (measured on the complete basis: equal cost near N = 120; at N = 160 the
+eigenbasis takes 0.37 s per simulated second, powers of ``expm`` 0.46 s)."""
+
+VALUES, RATES, BODY = slice(0, 2), slice(2, 4), 4
+"""Detection rows ``R``: ``Qbar_j`` (N), ``dQbar_j/dt`` (N/s), body acceleration (m/s^2)."""
+DETECTED_COLUMNS = [0, 1, BODY]
+"""The detection rows a full run records: the verifying values and the body acceleration."""
 
 
 class EventExact(Integrator):
@@ -61,21 +113,32 @@ class EventExact(Integrator):
     Parameters
     ----------
     substeps : int or None
-        Internal steps per output step; ``None`` chooses from ``omega_max``.
+        Internal steps per output step; ``None`` chooses (the module docstring).
+    propagation : {"auto", "expm", "modal"}
+        How the exact solution is formed (the module docstring). ``"modal"``
+        needs a road with diagonal matrices (the sine bases).
     """
 
     name = "event"
+    records_summary = True
+    """Runs with a :class:`~galerkin.summary.SummaryRecorder` (no histories)."""
 
-    def __init__(self, system, initial, progress=False, substeps=None):
+    def __init__(self, system, initial, progress=False, substeps=None, propagation="auto"):
         super().__init__(system, initial, progress)
+        if propagation not in PROPAGATIONS:
+            raise ParameterError("propagation", propagation, "one of " + ", ".join(PROPAGATIONS))
         self.layout = AugmentedLayout(system.size)
         self.m = self.layout.dimension
         self.dt = system.scenario.run.time_step
         self._matrices = {}
+        self._propagators = {}
         self._verify_rows = verifying_rows(system)  # Qbar_j = c_j . z
+        self._forms = {}
+        self.propagation = self._choose_propagation(propagation)
         self.omega_max = self._largest_rate()
+        self.seen_rate = self._seen_rate() if self.propagation == "modal" else self.omega_max
         if substeps is None:
-            substeps = max(1, math.ceil(self.dt * self.omega_max / (math.pi / 4)))
+            substeps = max(1, math.ceil(self.dt * self.seen_rate / (math.pi / 4)))
             substeps = min(substeps, MAX_SUBSTEPS)
         elif isinstance(substeps, bool) or not isinstance(substeps, int) \
                 or not 1 <= substeps <= 100000:
@@ -83,68 +146,147 @@ class EventExact(Integrator):
         self.substeps = int(substeps)
         self.h = self.dt / self.substeps
         self._tolerance = 1e-9 * max(float(np.max(np.abs(initial.tyre_forces))), 1.0)
+        self._chunk = MAX_CHUNK
+
+    def _choose_propagation(self, requested):
+        """``"expm"`` or ``"modal"`` for the ``propagation`` option (see the class docstring)."""
+        if requested == "expm":
+            return "expm"
+        try:
+            diagonal_road(self.system.road)
+        except NoModalForm:
+            if requested == "modal":
+                raise ParameterError("propagation", requested,
+                                     "'auto' or 'expm' for this road model (its matrices "
+                                     "are not diagonal)") from None
+            return "expm"
+        if requested == "modal" or 2 * self.system.size > MODAL_SIZE:
+            return "modal"
+        return "expm"
 
     def settings(self):
-        return {"integrator": self.name, "output_step_s": self.dt,
-                "substeps": self.substeps, "internal_step_s": self.h,
-                "omega_max_rad_s": self.omega_max,
-                "root_finding": "Brent on the exact solution, rtol 4 eps"}
+        settings = {"integrator": self.name, "output_step_s": self.dt,
+                    "substeps": self.substeps, "internal_step_s": self.h,
+                    "omega_max_rad_s": self.omega_max,
+                    "root_finding": "Brent on the exact solution, rtol 4 eps",
+                    "propagation": self.propagation}
+        if self.propagation == "modal":
+            settings["tyre_seen_rate_rad_s"] = self.seen_rate
+        return settings
+
+    def _form(self, state):
+        """The :class:`~galerkin.integrators.modal.ModalForm` of ``state`` (cached)."""
+        if state not in self._forms:
+            self._forms[state] = modal_form(self.system, state,
+                                            self._system_matrix(state)["A"])
+        return self._forms[state]
+
+    def _seen_rate(self):
+        """The fastest mode the tyres see, 1/s: what the internal grid must resolve.
+
+        Per mode of state (1, 1), the amplitude of its part of ``Qbar_j`` after
+        a unit step of the tyre forces, ``sum_ij |c_i x_k| |y_k b_j| / |mu_k|``
+        (``b_j``: the tyre force's input). The grid resolves every mode up to
+        the fastest one that the modes above it carry :data:`TYRE_VISIBILITY`
+        of the total of, and every mode of the dense part; what the faster
+        ones add to ``Qbar_j`` is bounded while integrating and searched on a
+        finer grid where it could matter
+        (:meth:`_guarded_trigger`), so the rule sets the cost, not the result.
+        """
+        form = self._form((1, 1))
+        layout = self.layout
+        load = np.zeros((self.m, 2))
+        load[layout.velocities] = solve_with_mass(as_dense(self.system.mass),
+                                                  self.system.tyre_load.T)
+        seen = (np.abs(self._verify_rows @ form.right).sum(axis=0)
+                * np.abs(form.left @ load).sum(axis=1) * form.weights / np.abs(form.values))
+        rates = np.abs(form.values)
+        order = np.argsort(rates)
+        tail = np.cumsum(seen[order][::-1])[::-1]
+        carried = np.flatnonzero(tail >= TYRE_VISIBILITY * tail[0])
+        seen_rate = rates[order][carried[-1]] if carried.size else 0.0
+        dense = np.abs(la.eigvals(form.dense_matrix)).max(initial=0.0)
+        return float(max(seen_rate, dense))
 
     # -- the augmented linear system ------------------------------------
     def _system_matrix(self, state):
-        """``A(s)`` and ``c A(s)`` for contact state ``s`` (cached)."""
+        """``A(s)``, ``c A(s)`` and the detection rows ``R`` for contact state ``s`` (cached)."""
         if state in self._matrices:
             return self._matrices[state]
         matrix = augmented_matrix(self.system, state)
-        entry = {"A": matrix, "rate_rows": self._verify_rows @ matrix}
+        rate_rows = self._verify_rows @ matrix
+        body = matrix[self.layout.velocities.start]  # u_b'' = A[u_b'] . z
+        entry = {"A": matrix, "rate_rows": rate_rows,
+                 "rows": np.vstack([self._verify_rows, rate_rows, body[None, :]])}
         self._matrices[state] = entry
         return entry
 
     def _largest_rate(self):
+        """Largest eigenvalue modulus of ``A(s)`` in states (1, 1) and (0, 0), 1/s.
+
+        Dense QR up to a first-order size of
+        :data:`~galerkin.stability.eigen.DENSE_LIMIT`, else
+        :func:`galerkin.stability.eigenvalues` (the ``O(n^2)`` structured
+        method; the rigid-body zeros it leaves out do not matter here).
+        """
         states = {(1, 1), (0, 0)} & set(self.system.states) or {(1, 1)}
         largest = 0.0
         first_order = self.layout.first_order
-        for state in states:
-            dynamic = self._system_matrix(state)["A"][first_order, first_order]
-            largest = max(largest, float(np.max(np.abs(la.eigvals(dynamic)))))
+        for state in sorted(states):
+            if 2 * self.system.size <= DENSE_LIMIT:  # QR on the dense matrix: cheapest here
+                dynamic = self._system_matrix(state)["A"][first_order, first_order]
+                values = la.eigvals(dynamic, check_finite=False)
+            else:
+                values = eigenvalues(self.system, state)[0]
+            if values.size:
+                largest = max(largest, float(np.max(np.abs(values))))
         return largest
 
-    def _block(self, state):
-        """Stacked powers ``[Phi, Phi^2, .., Phi^B]`` of the internal step."""
-        entry = self._system_matrix(state)
-        if "powers" not in entry:
-            phi = la.expm(entry["A"] * self.h)
-            # the powers cost count * m^3 flops per contact state: keep that
-            # near POWERS_FLOPS, so that large systems step one at a time
-            count = int(max(1, min(MAX_BLOCK, BLOCK_FLOATS // (self.m * self.m),
-                                   POWERS_FLOPS // self.m**3)))
-            powers = np.empty((count, self.m, self.m))
-            powers[0] = phi
-            filled = 1
-            while filled < count:  # doubling: [P^(k+1) .. P^(2k)] = P^k [P^1 .. P^k]
-                take = min(filled, count - filled)
-                powers[filled:filled + take] = powers[filled - 1] @ powers[:take]
-                filled += take
-            entry["phi"] = phi
-            entry["powers"] = powers.reshape(count * self.m, self.m)
-            entry["count"] = count
-        return entry
+    def _propagator(self, state):
+        """The propagator of contact state ``state`` (cached)."""
+        if state not in self._propagators:
+            entry = self._system_matrix(state)
+            observation = self._observation(state) if self._histories else None
+            if self.propagation == "modal":
+                self._propagators[state] = ModalPropagator(
+                    self._form(state), self.h, entry["rows"], self.substeps, observation)
+            else:
+                self._propagators[state] = DensePropagator(
+                    entry["A"], self.h, entry["rows"], self.substeps, observation,
+                    rate=self.omega_max)
+        return self._propagators[state]
+
+    def _rows(self, z):
+        """Detection rows ``R z`` in the current state: values, rates, body acceleration
+        (and, for a guarded propagator, the unresolved modes' values and rates)."""
+        return self._propagator(self.tracker.state).rows @ z
 
     def _propagate(self, state, z, tau):
-        return la.expm(self._system_matrix(state)["A"] * tau) @ z
+        return self._propagator(state).propagate(z, tau)
 
     # -- the main loop -----------------------------------------------------
     def run(self, recorder):
         system, m, h = self.system, self.m, self.h
         profile = system.scenario.profile
         sub = self.substeps
-        last = (recorder.times.size - 1) * sub  # internal index of the end
+        self._histories = getattr(recorder, "histories", True)
+        self._columns = recorder.columns if self._histories else None
+        if self._histories and hasattr(recorder, "write_in_order"):
+            recorder.write_in_order()  # every output once, in time order
+        self._propagators = {}  # their observation rows belong to this recorder
+        last = (system.scenario.run.sample_count - 1) * sub  # internal index of the end
         end_time = last * h
         kinks = [t for t in profile.kink_times() if t < end_time * (1 + 1e-15)]
+        # the road data at t = 0 and where each kink is stepped to (on the internal
+        # grid if within 1e-9 steps of it), in one call, as polynomial(t) gives them
+        stops = [0.0] + [round(t / h) * h if abs(t / h - round(t / h)) <= 1e-9 else t
+                         for t in kinks]
+        road_data = profile.samples(np.array(stops))
+        road_at = {t: road_data[:, :, i] for i, t in enumerate(stops)}
         z = np.zeros(m)
         z[self.layout.positions] = self.initial.coordinates
         z[self.layout.constant] = 1.0
-        self.layout.set_road(z, profile.polynomial(0.0))
+        self.layout.set_road(z, road_at[0.0])
         self.tracker = ContactTracker((1, 1))
         self._resolve(0.0, z)  # a bump may start at t = 0 with a jump of Qbar
         self._record(recorder, 0, z)
@@ -161,7 +303,7 @@ class EventExact(Integrator):
                     limit = round(kink_index) if kink_on_grid else math.floor(kink_index)
                     steps_free = min(steps_free, limit - k - (1 if kink_on_grid else 0))
                 if steps_free >= 1:
-                    z, k, t, on_grid = self._advance_block(recorder, z, k, steps_free)
+                    z, k, t, on_grid = self._advance_chunk(recorder, z, k, steps_free)
                     progress.update(k)
                     continue
             # single (possibly partial) step to the next grid point or kink
@@ -180,7 +322,7 @@ class EventExact(Integrator):
             z, t = z_new, target
             if target == next_kink:
                 kinks.pop(0)
-                self.layout.set_road(z, profile.polynomial(t))
+                self.layout.set_road(z, road_at[t] if t in road_at else profile.polynomial(t))
                 self._resolve(t, z)
             grid_index = t / h
             if abs(grid_index - round(grid_index)) <= 1e-9:
@@ -192,32 +334,30 @@ class EventExact(Integrator):
         progress.close()
         return self.tracker.switches
 
-    def _advance_block(self, recorder, z, k, steps_free):
-        """Take up to ``steps_free`` internal steps from grid index ``k``."""
-        entry = self._block(self.tracker.state)
-        count = min(entry["count"], steps_free)
-        block = (entry["powers"][:count * self.m] @ z).reshape(count, self.m)
-        trigger = self._first_trigger(z, block)
-        accepted = count if trigger is None else trigger
-        if accepted:
-            indices = k + np.arange(1, accepted + 1)
-            on_output = np.flatnonzero(indices % self.substeps == 0)
-            if on_output.size:
-                # output instants of a block are consecutive: record a slice
-                first = int(indices[on_output[0]]) // self.substeps
-                self._record(recorder, slice(first, first + on_output.size),
-                             block[on_output])
+    def _advance_chunk(self, recorder, z, k, steps_free):
+        """Take up to ``steps_free`` internal steps from grid index ``k``, up to a switch."""
+        propagator = self._propagator(self.tracker.state)
+        steps = min(steps_free, self._chunk)
+        starts = propagator.block_starts(z, -(-steps // propagator.block))
+        ends = propagator.row_values(starts, first=self._rows(z))[:, :steps + 1]
+        values = ends[:, 1:]  # R z at steps 1 .. steps (ends: from step 0)
+        trigger = self._first_trigger(ends, self.h, lambda i: propagator.state_at(starts, i),
+                                      propagator.unresolved_bound(z, steps * self.h))
+        accepted = steps if trigger is None else trigger
+        self._record_chunk(recorder, propagator, starts, k, accepted, values)
         if trigger is None:
-            k += count
-            return block[-1], k, k * self.h, True
-        start = z if trigger == 0 else block[trigger - 1]
+            self._chunk = min(MAX_CHUNK, 4 * self._chunk)
+            k += steps
+            return propagator.state_at(starts, steps), k, k * self.h, True
+        self._chunk = min(MAX_CHUNK, max(MIN_CHUNK, 2 * trigger))
+        start = propagator.state_at(starts, trigger)
         k += trigger
         t = k * self.h
-        located = self._locate(start, block[trigger], self.h)
+        located = self._locate(start, ends[:, trigger], ends[:, trigger + 1], self.h)
         if located is None:  # pragma: no cover - _first_trigger confirmed it
             raise RuntimeError(f"internal error: switch at t = {t:.12g} s not located")
         theta, wheel = located
-        z_root = self._propagate(self.tracker.state, start, theta) if theta > 0 else start
+        z_root = propagator.propagate(start, theta) if theta > 0 else start
         self._switch(t + theta, wheel, z_root)
         t, k, on_grid = self._snap(recorder, z_root, t + theta, k)
         return z_root, k, t, on_grid
@@ -243,61 +383,152 @@ class EventExact(Integrator):
         """Verifying values signed so that a negative value triggers a switch."""
         return values * self.tracker.sign
 
-    def _first_trigger(self, z, block, span=None):
-        """Index of the first step in ``block`` (from ``z``) that holds a switch.
+    def _first_trigger(self, ends, span, state_at, guard=None):
+        """Index ``i`` of the first step (from point ``i`` to ``i + 1``) that holds a switch.
 
-        A step holds a switch when a signed verifying value ends negative, or
-        when its cubic Hermite interpolant dips below zero and the exact
-        solution at the dip confirms it.
+        ``ends`` (shape (r, K + 1)) holds the detection rows ``R z`` at the
+        points; ``state_at(i)`` gives the state at point ``i``. A step holds
+        a switch when a signed verifying value ends negative, or when its
+        cubic Hermite interpolant dips below zero and the exact solution at
+        the dip confirms it. With ``guard`` (the bound of the unresolved
+        modes' part, :meth:`_guarded_trigger`) the rules apply to the resolved
+        part and a finer grid.
         """
         if not self.system.separation:
             return None
-        span = self.h if span is None else span
-        entry = self._system_matrix(self.tracker.state)
-        points = np.vstack([z, block])
-        f = self._signed(points @ self._verify_rows.T)
-        d = self._signed(points @ entry["rate_rows"].T)
-        steps = StepEnds(f[:-1], d[:-1], f[1:], d[1:], span)
-        ends = steps.ends_negative()
-        dips = hermite_dips(steps) & ~ends
-        for i in np.flatnonzero((ends | dips).any(axis=1)):
-            if ends[i].any():
+        if guard is not None:
+            return self._guarded_trigger(ends, span, state_at, guard)
+        sign = self.tracker.sign
+        last = ends.shape[1] - 1  # the first step whose end is negative, or the last step
+        negative = False
+        for j in range(2):
+            # signed values f = sign Qbar: compare the raw rows instead of forming f
+            ending = np.flatnonzero(ends[j, 1:last + 1] < 0.0 if sign[j] > 0
+                                    else ends[j, 1:last + 1] > 0.0)
+            if ending.size:
+                last, negative = int(ending[0]), True
+        # only steps before the first negative end can hold an earlier switch
+        dips = []
+        for j in range(2):
+            rate = ends[RATES.start + j, :last + 1]
+            falling, rising = (rate[:-1] < 0.0, rate[1:] > 0.0) if sign[j] > 0 \
+                else (rate[:-1] > 0.0, rate[1:] < 0.0)
+            steps = np.flatnonzero(falling & rising)  # f falls at the start, rises at the end
+            if steps.size:
+                f0, f1 = sign[j] * ends[j, steps], sign[j] * ends[j, steps + 1]
+                d0, d1 = sign[j] * rate[steps], sign[j] * rate[steps + 1]
+                # the interpolant stays above min(f0, f1) - 4/27 span (|d0| + |d1|) (the
+                # Hermite basis functions of the rates are at most 4/27 in modulus): a
+                # cheap necessary condition for a dip, before the exact minimum
+                near = may_dip(f0, d0, f1, d1) & (
+                    np.minimum(f0, f1) < (4.0 / 27.0) * span * (np.abs(d0) + np.abs(d1)))
+                if near.any():
+                    _, lowest = hermite_minimum(f0[near], d0[near], f1[near], d1[near], span)
+                    dips.extend((int(i), j) for i in steps[near][lowest < 0.0])
+        for i in sorted({i for i, _ in dips}):
+            f, d = ends[VALUES, i:i + 2] * sign[:, None], ends[RATES, i:i + 2] * sign[:, None]
+            step = StepEnds(f[:, 0], d[:, 0], f[:, 1], d[:, 1], span)
+            solution = self._step_solution(state_at(i), span, ends[VALUES, i + 1])
+            for j in sorted(j for k, j in dips if k == i):
+                if self._confirmed_dip(solution, step, j) is not None:
+                    return i
+        return last if negative else None
+
+    def _guarded_trigger(self, ends, span, state_at, guard):
+        """:meth:`_first_trigger` when some modes are faster than the grid resolves.
+
+        ``Qbar_j = resolved + unresolved`` with ``|unresolved| <= guard_j``
+        (:meth:`~galerkin.integrators.modal.ModalPropagator.unresolved_bound`).
+        A step can hold a switch only if the cubic Hermite interpolant of the
+        resolved part (rows 5-8 of ``ends`` are the unresolved part) comes
+        within ``guard_j`` of zero; each such step, in order, is searched on a
+        grid fine enough for the fastest mode (:meth:`_fine_trigger`).
+        """
+        sign = self.tracker.sign[:, None]
+        f = (ends[VALUES] - ends[5:7]) * sign
+        d = (ends[RATES] - ends[7:9]) * sign
+        f0, d0, f1, d1 = f[:, :-1], d[:, :-1], f[:, 1:], d[:, 1:]
+        bound = guard[:, None]
+        near = np.minimum(f0, f1) - (4.0 / 27.0) * span * (np.abs(d0) + np.abs(d1)) < bound
+        if not near.any():
+            return None
+        _, lowest = hermite_minimum(f0[near], d0[near], f1[near], d1[near], span)
+        close = np.zeros_like(near)
+        close[near] = lowest < np.broadcast_to(bound, near.shape)[near]
+        for i in np.flatnonzero(close.any(axis=0)):
+            if self._fine_trigger(state_at(int(i)), span) is not None:
                 return int(i)
-            step = StepEnds(f[i], d[i], f[i + 1], d[i + 1], span)
-            for j in np.flatnonzero(dips[i]):
-                if self._confirmed_dip(points[i], step, j) is not None:
-                    return int(i)
         return None
 
-    def _confirmed_dip(self, z, step, wheel):
-        """Time in the step (from ``z``, :class:`StepEnds` ``step``) where the exact
-        signed value of ``wheel`` is negative at the Hermite interpolant's minimum,
-        or None."""
+    def _fine_grid(self, span):
+        """Points of the fine grid over a step of ``span`` s: ``fastest * span / count <= pi/4``."""
+        fastest = self._propagator(self.tracker.state).fastest
+        return max(1, math.ceil(span * fastest / (math.pi / 4)))
+
+    def _fine_trigger(self, z, span):
+        """``(i, values, count)``: the first sub-step of the fine grid over the step of
+        ``span`` s from ``z`` that holds a switch, or None."""
+        propagator = self._propagator(self.tracker.state)
+        count = self._fine_grid(span)
+        values = propagator.fine_values(z, span, count)
+        fine = span / count
+        i = self._first_trigger(values, fine,
+                                lambda i: propagator.propagate(z, i * fine) if i else z)
+        return None if i is None else (i, values, count)
+
+    def _step_solution(self, z, span, end):
+        """``Qbar_j`` on the step of ``span`` s from ``z`` (``end``: their exact end values)."""
+        return self._propagator(self.tracker.state).step_solution(z, span, end)
+
+    def _confirmed_dip(self, solution, step, wheel):
+        """Time in the step (:class:`StepSolution` ``solution``, :class:`StepEnds`
+        ``step``) where the exact signed value of ``wheel`` is negative at the
+        Hermite interpolant's minimum, or None."""
+        f0, d0, f1, d1 = (float(x) for x in step.wheel(wheel))
+        if min(f0, f1) >= (4.0 / 27.0) * step.span * (abs(d0) + abs(d1)):
+            return None  # the interpolant cannot reach zero (see _first_trigger)
         u, value = step.hermite_minimum(wheel)
         u = float(u)
         if not (value < 0.0 and 0.0 < u < 1.0):
             return None
         theta = u * step.span
-        exact = self._signed(self._verify_rows @ self._propagate(self.tracker.state, z, theta))
-        return theta if exact[wheel] < 0.0 else None
+        exact = solution.value(theta, wheel) * self.tracker.sign[wheel]
+        return theta if exact < 0.0 else None
 
-    def _locate(self, z, z_end, span):
-        """Earliest switch in ``[0, span]`` from ``z``: ``(theta, wheel)``, or None."""
-        entry = self._system_matrix(self.tracker.state)
-        step = StepEnds.signed((self._verify_rows @ z, entry["rate_rows"] @ z),
-                               (self._verify_rows @ z_end, entry["rate_rows"] @ z_end),
+    def _locate(self, z, start, end, span):
+        """Earliest switch in ``[0, span]`` from ``z``: ``(theta, wheel)``, or None.
+
+        ``start`` and ``end``: the detection rows ``R z`` at the step's ends.
+        With unresolved modes the step is searched on the fine grid first.
+        """
+        if self._propagator(self.tracker.state).guarded:
+            fine = self._fine_trigger(z, span)
+            if fine is None:
+                return None
+            i, values, count = fine
+            sub = span / count
+            z_sub = self._propagate(self.tracker.state, z, i * sub) if i else z
+            located = self._locate_resolved(z_sub, values[:, i], values[:, i + 1], sub)
+            return None if located is None else (i * sub + located[0], located[1])
+        return self._locate_resolved(z, start, end, span)
+
+    def _locate_resolved(self, z, start, end, span):
+        """:meth:`_locate` on a step the grid resolves."""
+        step = StepEnds.signed((start[VALUES], start[RATES]), (end[VALUES], end[RATES]),
                                self.tracker.sign, span)
+        solution = self._step_solution(z, span, end[VALUES])
 
         def locate(wheel):
             """Brent's method on the exact solution, bracketed by the step end or
             the confirmed dip."""
+            sign = float(self.tracker.sign[wheel])
+
             def signed(theta):
-                return self._signed(self._verify_rows @ self._propagate(
-                    self.tracker.state, z, theta))[wheel]
+                return sign * solution.value(theta, wheel)
             if step.end_value[wheel] < 0.0:
                 hi = span
             elif step.start_value[wheel] >= 0.0:
-                hi = self._confirmed_dip(z, step, wheel)
+                hi = self._confirmed_dip(solution, step, wheel)
             else:
                 hi = None
             if hi is None:
@@ -320,9 +551,11 @@ class EventExact(Integrator):
 
     def _first_switch(self, z, z_end, span):
         """``(theta, wheel)`` of the first switch in a single step, or None."""
-        if self._first_trigger(z, z_end[None, :], span) is None:
+        ends = np.column_stack([self._rows(z), self._rows(z_end)])
+        guard = self._propagator(self.tracker.state).unresolved_bound(z, span)
+        if self._first_trigger(ends, span, lambda i: z, guard) is None:
             return None
-        return self._locate(z, z_end, span)
+        return self._locate(z, ends[:, 0], ends[:, 1], span)
 
     # -- state changes ------------------------------------------------------
     def _switch(self, t, wheel, z):
@@ -340,12 +573,53 @@ class EventExact(Integrator):
             self._tolerance,
             rates_for_state=lambda state: self._system_matrix(state)["rate_rows"] @ z)
 
-    def _record(self, recorder, index, z):
-        points = np.atleast_2d(z)
-        layout = self.layout
-        # only the acceleration rows of z' = A z are needed
-        accelerations = points @ self._system_matrix(self.tracker.state)["A"][
-            layout.velocities].T
-        recorder.record(index, points[:, layout.positions], points[:, layout.velocities],
-                        accelerations, self.tracker.state)
+    # -- recording ----------------------------------------------------------
+    def _observation(self, state):
+        """Rows ``O`` of the recorder's table for contact state ``state`` (cached)."""
+        entry = self._system_matrix(state)
+        if "observation" not in entry:
+            entry["observation"] = observation_matrix(self.system, entry["A"], self._columns)
+        return entry["observation"]
 
+    def _detected_columns(self, rows, detected):
+        """Put the skeleton's verifying values and body acceleration into table ``rows``.
+
+        So that a summary run (which has only the skeleton) reports the
+        same peaks as the full run, bit for bit.
+        """
+        start = self._columns["verifying"].start
+        if self._columns["accelerations"].start == start + 2:  # adjacent: one copy
+            rows[:, start:start + 3] = detected[DETECTED_COLUMNS].T
+        else:
+            rows[:, self._columns["verifying"]] = detected[VALUES].T
+            rows[:, self._columns["accelerations"].start] = detected[BODY]
+
+    def _record(self, recorder, index, z):
+        """Record the single state ``z`` at output ``index``."""
+        detected = self._rows(z)[:, None]
+        state = self.tracker.state
+        if not self._histories:
+            recorder.record_detected(index, detected[VALUES].T, detected[BODY], state)
+            return
+        row = (self._observation(state) @ z)[None, :]
+        self._detected_columns(row, detected)
+        recorder.record_rows(index, row, state)
+
+    def _record_chunk(self, recorder, propagator, starts, k, accepted, values):
+        """Record the output instants among internal steps ``k + 1 .. k + accepted``."""
+        sub = self.substeps
+        first = sub - k % sub  # offset of the first output instant after k
+        if first > accepted:
+            return
+        count = (accepted - first) // sub + 1
+        index = (k + first) // sub
+        detected = values[:, first - 1::sub][:, :count]
+        state = self.tracker.state
+        if not self._histories:
+            recorder.record_detected(slice(index, index + count), detected[VALUES].T,
+                                     detected[BODY], state)
+            return
+        rows = recorder.table_rows(index, count)
+        propagator.output_values(starts, first, rows)
+        self._detected_columns(rows, detected)
+        recorder.record_rows(slice(index, index + count), None, state)

@@ -5,7 +5,7 @@ Steps 8-12 of Sec. 3.4, as published: the step from ``t_i`` to
 (step 10 of the previous step) and the road excitation at ``t_{i+1}``; the
 verifying values at ``t_{i+1}`` then give the state for the next step. A
 switch is therefore only known to within one step: contact-loss times carry
-an O(dt) error (MODEL_NOTES 4), and the reported switch instants are grid
+an O(dt) error (docs/model.md §4), and the reported switch instants are grid
 instants. The paper names Newmark's method without its parameters; the
 unconditionally stable average-acceleration variant (beta = 1/4,
 gamma = 1/2) is used.

@@ -28,7 +28,7 @@ holds the factors that bring its rows to that form:
 ``diag(row_scale) @ M_r`` is the physical (symmetric) mass matrix; ``diag(row_scale) @ K_r``
 must be symmetric too (the elastic energy of the energy accounting assumes it). With the
 patch-mean reading the coupled system is therefore symmetric after this row
-scaling and passive (MODEL_NOTES 2.6-2.7; :mod:`galerkin.stability`).
+scaling and passive (docs/model.md §2.6-2.7; :mod:`galerkin.stability`).
 """
 
 from __future__ import annotations
@@ -46,7 +46,7 @@ TYRE_READINGS = ("centre", "patch-mean")
     ``w(y_Dj)`` at the patch centre. The load is spread over the patch, so
     the coupling is not symmetric; for some discretisations the tyre damper
     then pumps energy into road modes whose centre value and patch mean have
-    opposite signs (MODEL_NOTES 2.7).
+    opposite signs (docs/model.md §2.7).
 ``"patch-mean"`` (energy-consistent)
     ``(1 / b_L) int_patch w dy``, weighted exactly as the load: the coupling is
     symmetric and the coupled system passive.

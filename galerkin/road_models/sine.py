@@ -16,7 +16,7 @@ paper (Eq. 32, per unit area, divided by the modal mass ``L b_B^x / 2``)
   ``sinc_l = sin(n_l pi b_L / (2 L)) / (n_l pi b_L / (2 L))``; the load is this
   divided by ``row_scale = L b_B^x / 2`` (the modal mass over ``rho h_B``).
 
-Two bases (MODEL_NOTES 2.1):
+Two bases (docs/model.md §2.1):
 
 ``"odd"`` (the paper, default)
     ``n_l = 2 l - 1``, l = 1..N. Every mode is symmetric about ``L/2`` and the
@@ -26,7 +26,7 @@ Two bases (MODEL_NOTES 2.1):
     ``n_l = l``, l = 1..N: the complete simply supported basis.
 
 The contact-patch length and the pressure law cancel out of the load
-(MODEL_NOTES 2.2); the load is therefore written without ``I_0``, so a zero
+(docs/model.md §2.2); the load is therefore written without ``I_0``, so a zero
 contact length never produces 0/0.
 
 >>> from galerkin.scenario import paper_scenario

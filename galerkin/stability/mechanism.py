@@ -1,6 +1,6 @@
 """The mechanism: the damping the tyre damper gives each road mode.
 
-Why a discretisation can be unstable (MODEL_NOTES 2.6-2.7): the paper reads
+Why a discretisation can be unstable (docs/model.md §2.6-2.7): the paper reads
 the tyre deflection at the patch centre but spreads the tyre force over the
 patch. Take a road mode ``phi_k`` of the road alone, normalised to unit
 (physical) modal mass, with centre value ``chi_jk`` and patch mean ``pi_jk``

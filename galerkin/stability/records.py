@@ -76,7 +76,7 @@ def unstable_message(report):
     parts.append(
         " The tyre damper reads the road velocity at the patch centre but its force is "
         "spread over the patch, so it feeds modes whose centre value and patch mean have "
-        "opposite signs (MODEL_NOTES 2.7). Use tyre_reading='patch-mean' "
+        "opposite signs (docs/model.md §2.7). Use tyre_reading='patch-mean' "
         "(--tyre-reading patch-mean: passive for every mesh and basis), a mesh or basis "
         "that `halfcar stability` reports stable, or allow_unstable=True "
         "(--allow-unstable) to integrate it anyway.")
