@@ -12,9 +12,17 @@ results, independent of the machine's core count.
 
 from __future__ import annotations
 
-from threadpoolctl import threadpool_limits
+from functools import lru_cache
+
+from threadpoolctl import ThreadpoolController
+
+
+@lru_cache(maxsize=1)
+def _controller():
+    # inspecting the loaded libraries costs 0.4-0.8 ms; do it once per process
+    return ThreadpoolController()
 
 
 def single_threaded_blas():
     """Context manager: BLAS runs on one thread inside the ``with`` block."""
-    return threadpool_limits(limits=1, user_api="blas")
+    return _controller().limit(limits=1, user_api="blas")
