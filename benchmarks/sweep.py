@@ -4,8 +4,7 @@ Measures, on this machine, the runs per second of a sweep of the paper's model (
 N = 5, event integrator, 5 s) with 1 and 2 local worker processes, and the wall time of a
 Sobol study (Saltelli design over speed, right-bump height and tyre damping, ``N (D + 2)``
 runs). Targets (issue 15): at least 300 runs per second on 2 cores, a Sobol study of 10^4
-runs in under a minute. Each run uses ``simulate(record="summary")`` where the solver has it,
-otherwise the full run. Writes ``sweep.json`` to DIR (default ``benchmarks/results``).
+runs in under a minute. Each run is ``simulate(record="summary")``. Writes ``sweep.json`` to DIR (default ``benchmarks/results``).
 """
 
 from __future__ import annotations
@@ -20,7 +19,6 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from galerkin.sweep import SweepSpec, run_sweep  # noqa: E402
-from galerkin.sweep.run import uses_summary_mode  # noqa: E402
 
 
 def throughput(runs, workers):
@@ -58,7 +56,7 @@ def main(argv=None):
                         help="Sobol base samples (runs = 5 x this); 2000 gives 10^4 runs")
     parser.add_argument("--out", default=str(Path(__file__).parent / "results"))
     arguments = parser.parse_args(argv)
-    results = {"summary_mode": uses_summary_mode(), "runs": arguments.runs}
+    results = {"runs": arguments.runs}
     for workers in (1, 2):
         rate = throughput(arguments.runs, workers)
         results[f"runs_per_second_{workers}_workers"] = rate
