@@ -16,6 +16,7 @@ from functools import cached_property
 import numpy as np
 
 from .contact import contact_length, contact_pressure, tyre_force
+from .integrators.common import contact_loss_times, first_separation_time
 from .road_profile import WHEELS
 from .vehicle import VEHICLE_COORDINATES
 
@@ -180,14 +181,12 @@ class SimulationResult:
     @property
     def contact_loss_time(self):
         """Total time of losing contact per wheel, ``{"left": s, "right": s}``."""
-        return {WHEELS[j]: float(sum(end - start for start, end in self.separation_intervals[j]))
-                for j in range(2)}
+        return contact_loss_times(self.separation_intervals)
 
     @property
     def first_separation_time(self):
         """Earliest instant any wheel leaves the road, s; None if none does."""
-        starts = [iv[0][0] for iv in self.separation_intervals if iv]
-        return float(min(starts)) if starts else None
+        return first_separation_time(self.separation_intervals)
 
     def history_columns(self):
         """Named histories for CSV output: ``{column name: array (K,)}``."""

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ParameterError
-from .integrators.common import separation_intervals
+from .integrators.common import contact_loss_times, first_separation_time, separation_intervals
 from .road_profile import WHEELS
 
 RECORDS = ("full", "summary")
@@ -98,14 +98,12 @@ class SimulationSummary:
     @property
     def contact_loss_time(self):
         """Total time of losing contact per wheel, ``{"left": s, "right": s}``."""
-        return {WHEELS[j]: float(sum(end - start for start, end in self.separation_intervals[j]))
-                for j in range(2)}
+        return contact_loss_times(self.separation_intervals)
 
     @property
     def first_separation_time(self):
         """Earliest instant any wheel leaves the road, s; None if none does."""
-        starts = [iv[0][0] for iv in self.separation_intervals if iv]
-        return float(min(starts)) if starts else None
+        return first_separation_time(self.separation_intervals)
 
     def row(self):
         """The summary as a flat dict with the keys :data:`ROW_KEYS` (NaN

@@ -385,3 +385,19 @@ def separation_intervals(switches, initial_state, duration):
         if open_since[j] is not None:
             intervals[j].append((open_since[j], duration))
     return intervals
+
+
+def contact_loss_times(intervals):
+    """Total time of losing contact per wheel, ``{"left": s, "right": s}``, from the
+    separation intervals (the paper's "total time of losing contact").
+
+    >>> contact_loss_times([[(1.0, 1.5)], []])
+    {'left': 0.5, 'right': 0.0}
+    """
+    return {WHEELS[j]: float(sum(end - start for start, end in intervals[j])) for j in range(2)}
+
+
+def first_separation_time(intervals):
+    """Earliest instant any wheel leaves the road, s; None if none does."""
+    starts = [iv[0][0] for iv in intervals if iv]
+    return float(min(starts)) if starts else None

@@ -18,16 +18,10 @@ import time
 
 
 from ..errors import ChatteringError, ParameterError
+from ..summary import ROW_KEYS
 from .spec import INTEGER_OPTIONS
 
-SUMMARY_COLUMNS = (
-    "left_contact_loss_time_s", "right_contact_loss_time_s",
-    "left_separations", "right_separations", "switches", "first_separation_time_s",
-    "left_peak_tyre_force_N", "left_peak_tyre_force_time_s",
-    "right_peak_tyre_force_N", "right_peak_tyre_force_time_s",
-    "peak_body_acceleration_m_s2", "peak_body_acceleration_time_s",
-    "left_least_verifying_value_N", "right_least_verifying_value_N",
-)
+SUMMARY_COLUMNS = ROW_KEYS
 """Summary quantities of a run (NaN where undefined, e.g. no separation): the keys of
 :meth:`galerkin.summary.SimulationSummary.row`, from ``simulate(record="summary")``."""
 
