@@ -497,7 +497,7 @@ def test_a_non_finite_history_never_leaves_simulate(monkeypatch):
     monkeypatch.setattr(importlib.import_module("galerkin.simulate"), "Recorder", Losing)
     scenario = paper_scenario().replace(duration=0.2, speed=1000.0)
     with pytest.raises(NonFiniteResultError) as info:
-        simulate(scenario)
+        simulate(scenario, integrator="event-implicit")  # records through Recorder.record
     assert info.value.name == "profile.speed" and info.value.value == 1000.0
     assert info.value.quantity == "accelerations at t = 0.0007 s"
     assert "accelerations at t = 0.0007 s is finite" in str(info.value)

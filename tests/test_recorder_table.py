@@ -45,6 +45,10 @@ def test_in_order_promise_refuses_gaps_and_repeats(recorder, index):
     with pytest.raises(RuntimeError, match="out of order"):  # a gap, or not contiguous
         recorder.record_rows(index, np.zeros((np.size(np.arange(11)[index]), recorder.width)),
                              (1, 1))
-    recorder.record_rows(slice(0, 1), np.zeros((1, recorder.width)), (1, 1))
+    recorder.record_rows(slice(0, 2), np.zeros((2, recorder.width)), (1, 1))
     with pytest.raises(RuntimeError, match="out of order"):
-        recorder.record_rows(0, np.zeros(recorder.width), (1, 1))  # row 0 again
+        recorder.record_rows(0, np.zeros(recorder.width), (1, 1))  # an earlier row again
+    # the last row again is allowed: an event at that output instant records it in the
+    # new state (found by tests/test_fuzz.py: a bump starting 5e-14 s after t = 0)
+    recorder.record_rows(1, np.ones(recorder.width), (0, 1))
+    assert recorder.filled == 2 and tuple(recorder.state[1]) == (0, 1)

@@ -95,3 +95,17 @@ def test_hypothesis_example_two_dips_1e15_m_apart():
     values, states = result.verifying_values, result.contact_states
     clear = np.abs(values) > 1e-6 * np.abs(result.static.tyre_forces).max()
     np.testing.assert_array_equal(states[clear], (values[clear] >= 0).astype(states.dtype))
+
+
+def test_bump_starting_within_round_off_of_t_0():
+    """Found by tests/test_fuzz.py: a bump starting 5e-14 s after t = 0 (within the grid
+    snap of the first output instant) made the event integrator record output 0 twice,
+    which the recorder's in-order promise refused (exit 70). The second record, in the
+    state after the kink, is the one that holds; the run equals one starting at t = 0."""
+    from galerkin import simulate
+    from galerkin.scenario import paper_scenario
+
+    near = simulate(paper_scenario().replace(duration=0.1, start_time=5e-14))
+    at_zero = simulate(paper_scenario().replace(duration=0.1, start_time=0.0))
+    assert near.times.size == at_zero.times.size
+    assert np.max(np.abs(near.coordinates - at_zero.coordinates)) < 1e-12

@@ -267,8 +267,13 @@ class Recorder:
             first, last = rows.start, rows.stop - 1
         else:
             first, last = int(rows.min()), int(rows.max())
-        if self._in_order and (first != self.filled or last - first + 1 != (
-                rows.stop - rows.start if isinstance(rows, slice) else rows.size)):
+        # in order: the next rows, or the last one again - an event at an output
+        # instant (a kink within round-off of t = 0, a switch snapped to the grid)
+        # records that instant again in the new contact state
+        if self._in_order and (first not in (self.filled, self.filled - 1)
+                               or last - first + 1 != (rows.stop - rows.start
+                                                       if isinstance(rows, slice)
+                                                       else rows.size)):
             raise RuntimeError(f"internal error: outputs {first}..{last} written out of "
                                f"order (next expected {self.filled})")
         self.filled = max(self.filled, last + 1)
