@@ -426,7 +426,9 @@ def draw_overlay(figure, case, comparison, quantity):
 
 
 def write_comparison(directory, comparison, case=None):
-    """Write ``comparison.md``, ``comparison.json`` and an overlay PNG per failing history.
+    """Write ``comparison.md``, ``comparison.json`` and an overlay PNG per failing history,
+    as one output set (:func:`galerkin.output.open_output_set`: checked, locked, with a
+    manifest written last, no stale overlays of an earlier comparison).
 
     Returns
     -------
@@ -434,22 +436,18 @@ def write_comparison(directory, comparison, case=None):
     """
     from matplotlib.figure import Figure
 
-    from galerkin.output import save_figure, write_json, write_text
+    from galerkin.output import open_output_set
 
-    directory = Path(directory)
     case = comparison.reference if case is None else case
-    written = []
-    for error in comparison.failed:
-        if error.kind == "history" and comparison.other_history is not None:
-            figure = Figure(figsize=(8.0, 5.0))
-            draw_overlay(figure, case, comparison, error.quantity)
-            written.append(directory / f"overlay_{error.quantity}.png")
-            save_figure(figure, written[-1])
-    written.append(directory / "comparison.json")
-    write_json(written[-1], comparison.as_dict())
-    written.append(directory / "comparison.md")
-    write_text(written[-1], comparison.markdown())
-    return written
+    with open_output_set(directory, name="--out", kind="compare") as output:
+        for error in comparison.failed:
+            if error.kind == "history" and comparison.other_history is not None:
+                figure = Figure(figsize=(8.0, 5.0))
+                draw_overlay(figure, case, comparison, error.quantity)
+                output.save_figure(figure, f"overlay_{error.quantity}.png")
+        output.write_json("comparison.json", comparison.as_dict())
+        output.write_text("comparison.md", comparison.markdown())
+    return output.written
 
 
 def summary_table(comparisons):
