@@ -431,7 +431,8 @@ class ModalPropagator(Propagator):
         """State ``steps`` internal steps after the first block start."""
         j = min(steps // self.block, starts.shape[0] - 1)
         offset = steps - j * self.block
-        eta, zeta = self._split(starts[j])
+        # a copy: ``starts`` is a pooled work array that the next chunk overwrites
+        eta, zeta = self._split(starts[j].copy())
         return self._state(eta * self._factor(offset), self._dense_advance(zeta, offset))
 
     def _stack(self, rows, offsets):

@@ -28,6 +28,7 @@ chunk, so the Python work per chunk, not per step.
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 import scipy.linalg as la
@@ -38,6 +39,31 @@ SERIES_TERMS = 80
 """Most Taylor terms of a step's solution (:meth:`DensePropagator.series`)."""
 SERIES_TOLERANCE = 1e-12
 """Relative agreement of the series' end value with the exact one (:class:`StepSolution`)."""
+
+
+class WorkBuffers(threading.local):
+    """Work arrays reused from run to run, one pool per thread.
+
+    Per thread, so that runs in several threads of one process (a Dask
+    worker's, say) never share an array. A pool holds one array per name, as
+    large as the largest request so far (at most a few tens of MB: the chunk
+    of :data:`~galerkin.integrators.event.MAX_CHUNK` steps).
+    """
+
+    def __init__(self):
+        self._arrays = {}
+
+    def array(self, name, shape, dtype=float):
+        """A view of shape ``shape`` of the pool's array ``name`` (contents undefined)."""
+        size = math.prod(shape)
+        held = self._arrays.get(name)
+        if held is None or held.size < size or held.dtype != dtype:
+            held = self._arrays[name] = np.empty(max(size, 1), dtype=dtype)
+        return held[:size].reshape(shape)
+
+
+WORK_BUFFERS = WorkBuffers()
+"""This thread's pool of chunk arrays (:meth:`Propagator.buffer`)."""
 
 
 class Propagator:
@@ -68,22 +94,20 @@ class Propagator:
         self.stride = int(stride)
         self.block = self.stride * -(-BLOCK_TARGET // self.stride)
         self._row_stack = None
+        self._row_stack_split = None
         self._output_stacks = {}
-        self._buffers = {}
 
     def buffer(self, name, shape, dtype=float):
-        """A work array of ``shape``, reused from call to call.
+        """A work array of ``shape`` from this thread's pool (:data:`WORK_BUFFERS`).
 
-        The chunk arrays run to megabytes; allocating them afresh each chunk
-        costs a page fault per 4 kB (measured: a fresh 0.7 MB array took four
-        times as long to fill as a reused one). Valid until the next call
-        with the same ``name``.
+        The chunk arrays run to megabytes; allocating them afresh costs a page
+        fault per 4 kB (measured: a fresh 0.7 MB array took four times as long
+        to fill as a reused one, and fresh arrays were a third of a summary
+        run of the paper's example), so they outlive the propagator and the
+        run. Valid until the next call with the same ``name``, by any
+        propagator of this thread.
         """
-        size = math.prod(shape)
-        held = self._buffers.get(name)
-        if held is None or held.size < size or held.dtype != dtype:
-            held = self._buffers[name] = np.empty(max(size, 1), dtype=dtype)
-        return held[:size].reshape(shape)
+        return WORK_BUFFERS.array(name, shape, dtype)
 
     def row_values(self, starts, first=None):
         """``R z`` at internal steps ``1 .. count * block`` after the first block start:
@@ -95,14 +119,23 @@ class Propagator:
         """
         count, r = starts.shape[0], self.rows.shape[0]
         lead = 0 if first is None else 1
-        stack = self._rows_transposed()
-        products = np.matmul(starts, stack, out=self.buffer("products", (count, stack.shape[1])))
         values = self.buffer("values", (r, lead + count * self.block))
         if lead:
             values[:, 0] = first
-        values[:, lead:].reshape(r, count, self.block)[...] = \
-            products.reshape(count, r, self.block).transpose(1, 0, 2)
+        # one product per row, straight into its contiguous row of ``values``:
+        # no (count, r, block) -> (r, count, block) transposition afterwards
+        for j, stack in enumerate(self._row_stacks()):
+            np.matmul(starts, stack, out=values[j, lead:].reshape(count, self.block))
         return values
+
+    def _row_stacks(self):
+        """:meth:`_rows_transposed` split by detection row: ``r`` contiguous
+        (m, block) matrices (cached)."""
+        if self._row_stack_split is None:
+            stack, block = self._rows_transposed(), self.block
+            self._row_stack_split = [np.ascontiguousarray(stack[:, j * block:(j + 1) * block])
+                                     for j in range(self.rows.shape[0])]
+        return self._row_stack_split
 
     def output_values(self, starts, first, out):
         """Observations ``O z`` at internal steps ``first, first + stride, ..``, in place.
@@ -254,7 +287,8 @@ class DensePropagator(Propagator):
     def state_at(self, starts, steps):
         """State ``steps`` internal steps after ``starts[0]`` (``0 <= steps <= count * block``)."""
         j = min(steps // self.block, starts.shape[0] - 1)
-        return self.advance(starts[j], steps - j * self.block)
+        # a copy: ``starts`` is a pooled work array that the next chunk overwrites
+        return self.advance(starts[j].copy(), steps - j * self.block)
 
     def _outputs_transposed(self, first):
         """``[O P^first, O P^(first + stride), ..]^T`` up to ``P^block``: (m, per * w) (cached)."""
