@@ -32,6 +32,7 @@ reading they are not symmetric (:mod:`galerkin.stability`).
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 
 import numpy as np
@@ -110,6 +111,34 @@ class CoupledSystem:
         self.tyre_load = np.hstack([base, -road.load])
         self.states = CONTACT_STATES if self.separation else ((1, 1),)
         self._operators = {}
+        self._fingerprint = None
+
+    @property
+    def fingerprint(self):
+        """A digest (hex str) of everything the system's dynamics depend on.
+
+        The mass, the damping and stiffness of the road and vehicle, the
+        tyre vectors, coefficients and gravity load, the contact states and
+        the road model's name and description: two systems with the same
+        fingerprint have the same matrices in every contact state, bit for
+        bit. The run controls and the road profile are not part of it.
+        :mod:`galerkin.setup_cache` keys shared set-up work on it.
+        """
+        if self._fingerprint is None:
+            digest = hashlib.blake2b(digest_size=20)
+            digest.update(repr((self.road.name, sorted(self.road.description.items(),
+                                                          key=lambda item: item[0]),
+                                self.size, self.sparse, self.states, self.tyre_reading,
+                                float(self.tyre_stiffness), float(self.tyre_damping))).encode())
+            for matrix in (self.mass, self._damping_base, self._stiffness_base):
+                arrays = (matrix.data, matrix.indices, matrix.indptr) if self.sparse \
+                    else (matrix,)
+                for array in arrays:
+                    digest.update(np.ascontiguousarray(array).tobytes())
+            for array in (self.tyre_gradient, self.tyre_load, self.gravity_force):
+                digest.update(np.ascontiguousarray(array, dtype=float).tobytes())
+            self._fingerprint = digest.hexdigest()
+        return self._fingerprint
 
     def _block_diag(self, vehicle_block, road_block):
         if self.sparse:

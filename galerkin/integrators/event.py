@@ -75,6 +75,7 @@ from scipy.optimize import brentq
 from ..augmented import (AugmentedLayout, as_dense, augmented_matrix, observation_matrix,
                          solve_with_mass, verifying_rows)
 from ..errors import ParameterError
+from ..setup_cache import cached
 from ..stability.eigen import DENSE_LIMIT, eigenvalues
 from .base import Integrator
 from .common import ContactTracker, Progress
@@ -132,10 +133,12 @@ class EventExact(Integrator):
         self.dt = system.scenario.run.time_step
         self._matrices = {}
         self._propagators = {}
+        self._observations = {}
+        self._columns = self._columns_key = None  # the recorder's, set by run()
         self._verify_rows = verifying_rows(system)  # Qbar_j = c_j . z
         self._forms = {}
         self.propagation = self._choose_propagation(propagation)
-        self.omega_max = self._largest_rate()
+        self.omega_max = cached(system, ("largest rate",), self._largest_rate)
         self.seen_rate = self._seen_rate() if self.propagation == "modal" else self.omega_max
         if substeps is None:
             substeps = max(1, math.ceil(self.dt * self.seen_rate / (math.pi / 4)))
@@ -211,15 +214,17 @@ class EventExact(Integrator):
     # -- the augmented linear system ------------------------------------
     def _system_matrix(self, state):
         """``A(s)``, ``c A(s)`` and the detection rows ``R`` for contact state ``s`` (cached)."""
-        if state in self._matrices:
-            return self._matrices[state]
+        if state not in self._matrices:
+            self._matrices[state] = cached(self.system, ("augmented", state),
+                                           lambda: self._build_system_matrix(state))
+        return self._matrices[state]
+
+    def _build_system_matrix(self, state):
         matrix = augmented_matrix(self.system, state)
         rate_rows = self._verify_rows @ matrix
         body = matrix[self.layout.velocities.start]  # u_b'' = A[u_b'] . z
-        entry = {"A": matrix, "rate_rows": rate_rows,
-                 "rows": np.vstack([self._verify_rows, rate_rows, body[None, :]])}
-        self._matrices[state] = entry
-        return entry
+        return {"A": matrix, "rate_rows": rate_rows,
+                "rows": np.vstack([self._verify_rows, rate_rows, body[None, :]])}
 
     def _largest_rate(self):
         """Largest eigenvalue modulus of ``A(s)`` in states (1, 1) and (0, 0), 1/s.
@@ -245,16 +250,22 @@ class EventExact(Integrator):
     def _propagator(self, state):
         """The propagator of contact state ``state`` (cached)."""
         if state not in self._propagators:
-            entry = self._system_matrix(state)
-            observation = self._observation(state) if self._histories else None
-            if self.propagation == "modal":
-                self._propagators[state] = ModalPropagator(
-                    self._form(state), self.h, entry["rows"], self.substeps, observation)
-            else:
-                self._propagators[state] = DensePropagator(
-                    entry["A"], self.h, entry["rows"], self.substeps, observation,
-                    rate=self.omega_max)
+            # the same system, step and recorded columns: the same propagator
+            # (galerkin.setup_cache), its tables of powers already formed
+            key = ("propagator", state, self.propagation, self.h, self.substeps,
+                   self.omega_max, self._columns_key)
+            self._propagators[state] = cached(self.system, key,
+                                              lambda: self._build_propagator(state))
         return self._propagators[state]
+
+    def _build_propagator(self, state):
+        entry = self._system_matrix(state)
+        observation = self._observation(state) if self._histories else None
+        if self.propagation == "modal":
+            return ModalPropagator(self._form(state), self.h, entry["rows"], self.substeps,
+                                   observation)
+        return DensePropagator(entry["A"], self.h, entry["rows"], self.substeps, observation,
+                               rate=self.omega_max)
 
     def _rows(self, z):
         """Detection rows ``R z`` in the current state: values, rates, body acceleration
@@ -271,9 +282,13 @@ class EventExact(Integrator):
         sub = self.substeps
         self._histories = getattr(recorder, "histories", True)
         self._columns = recorder.columns if self._histories else None
+        self._columns_key = None if self._columns is None else tuple(
+            (name, (part.start, part.stop, part.step) if isinstance(part, slice) else part)
+            for name, part in sorted(self._columns.items()))
         if self._histories and hasattr(recorder, "write_in_order"):
             recorder.write_in_order()  # every output once, in time order
         self._propagators = {}  # their observation rows belong to this recorder
+        self._observations = {}
         last = (system.scenario.run.sample_count - 1) * sub  # internal index of the end
         end_time = last * h
         kinks = [t for t in profile.kink_times() if t < end_time * (1 + 1e-15)]
@@ -576,10 +591,10 @@ class EventExact(Integrator):
     # -- recording ----------------------------------------------------------
     def _observation(self, state):
         """Rows ``O`` of the recorder's table for contact state ``state`` (cached)."""
-        entry = self._system_matrix(state)
-        if "observation" not in entry:
-            entry["observation"] = observation_matrix(self.system, entry["A"], self._columns)
-        return entry["observation"]
+        if state not in self._observations:
+            self._observations[state] = observation_matrix(
+                self.system, self._system_matrix(state)["A"], self._columns)
+        return self._observations[state]
 
     def _detected_columns(self, rows, detected):
         """Put the skeleton's verifying values and body acceleration into table ``rows``.

@@ -8,7 +8,8 @@ message holds the worst mode's shape, unless the caller allows it.
 Cost: 0.07 s for the FE road with 112 elements, 0.26 s with 256, 1 s with
 512 and 9 s with 1024 elements (about 40 s expected at 2048). Beyond some
 1000 elements it is noticeable, though still small against integrating such
-a model; ``simulate(check_stability=False)`` skips it.
+a model; ``simulate(check_stability=False)`` skips it. A second run of the
+same system in the same thread reuses the report (:mod:`galerkin.setup_cache`).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from __future__ import annotations
 import dataclasses
 import warnings
 
+from ..setup_cache import cached
 from ..threads import single_threaded_blas
 from .analysis import GROWTH_TOLERANCE, analyse_stability
 from .records import UnstableDiscretisationError, UnstableDiscretisationWarning, unstable_message
@@ -37,7 +39,10 @@ def check_discretisation(system, allow_unstable=False, method="auto",
     -------
     StabilityReport
     """
-    report = analyse_stability(system, method=method, shapes=False, tolerance=tolerance)
+    # the same system in the same thread: the same report (galerkin.setup_cache)
+    report = cached(system, ("stability", method, float(tolerance)),
+                    lambda: analyse_stability(system, method=method, shapes=False,
+                                              tolerance=tolerance), any_size=True)
     if report.stable:
         return report
     # the worst mode's shape goes into the message
