@@ -129,6 +129,25 @@ def test_two_worker_processes_give_the_serial_results(tmp_path):
     assert without_timing(parallel) == without_timing(serial)
 
 
+def test_batches_of_runs_give_the_serial_results(tmp_path, monkeypatch):
+    """Runs sent three to a task (the last task shorter) come back in their places."""
+    from galerkin.sweep import execute
+
+    spec = spec_of(GRID)
+    serial = run_sweep(spec, tmp_path / "serial", workers=1, quiet=True)
+    monkeypatch.setattr(execute, "batch_size", lambda pending, workers: 3)
+    parallel = run_sweep(spec, tmp_path / "parallel", workers=2, quiet=True)
+    assert without_timing(parallel) == without_timing(serial)
+
+
+def test_batch_size_keeps_every_worker_busy():
+    from galerkin.sweep.execute import MAX_BATCH, batch_size
+
+    assert batch_size(4, 2) == 1            # a small sweep: one run per task
+    assert batch_size(160, 2) == 10         # eight tasks per worker at least
+    assert batch_size(10**4, 2) == MAX_BATCH
+
+
 def test_a_dask_local_cluster_of_two_workers_gives_the_serial_results(tmp_path):
     distributed = pytest.importorskip("distributed")
     spec = spec_of(GRID)

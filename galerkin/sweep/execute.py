@@ -3,9 +3,11 @@
 Every run is independent and deterministic, so the executors differ only in
 where the runs happen and in what order they finish; the results, sorted by
 run index, are the same (the tests compare a 2-worker Dask LocalCluster with
-the serial run). At most ``2 * workers`` runs are in flight at once, so an
-interrupted sweep loses at most those: Ctrl-C stops submitting, cancels
-what has not started, and keeps what has finished.
+the serial run). Runs go to the workers in batches (:func:`batch_size`, at
+most :data:`MAX_BATCH` runs: a task's round trip is paid once per batch), and
+at most ``2 * workers`` batches are in flight at once, so an interrupted
+sweep loses at most those runs: Ctrl-C stops submitting, cancels what has
+not started, and keeps what has finished.
 """
 
 from __future__ import annotations
@@ -41,23 +43,44 @@ def _serial(pending, scenario, spec, store, bar):
         bar.update()
 
 
-def _windowed(submit, pending, scenario, spec, store, bar, window, wait_first):
-    """Keep ``window`` runs in flight through ``submit``; record each as it ends."""
-    queue = iter(pending)
+MAX_BATCH = 32
+"""Most runs sent to a worker in one task. A task costs a round trip (pickling
+the scenario, a process or network hop: about 0.3-1 ms, a sizeable part of a
+3-5 ms summary run); a batch pays it once."""
+
+
+def batch_size(pending, workers):
+    """Runs per task: enough tasks for every worker to stay busy (eight each), at
+    most :data:`MAX_BATCH`."""
+    return max(1, min(MAX_BATCH, pending // (8 * workers)))
+
+
+def run_batch(scenario, options, points):
+    """:func:`~galerkin.sweep.run.run_point` of each of ``points``, in order (one task)."""
+    return [run_point(scenario, options, point) for point in points]
+
+
+def _windowed(submit, pending, scenario, spec, store, bar, window, wait_first, size=1):
+    """Keep ``window`` tasks of ``size`` runs in flight through ``submit``; record
+    each run as its task ends (so at most ``window * size`` runs are in flight)."""
+    batches = (pending[i:i + size] for i in range(0, len(pending), size))
     in_flight = {}
+
+    def collect(futures):
+        for future in futures:
+            batch = in_flight.pop(future)
+            for (run, point), row in zip(batch, future.result()):
+                store.append(run, point, row)
+            bar.update(len(batch))
+
     try:
-        for run, point in queue:
-            in_flight[submit(run_point, scenario, spec.options, point)] = (run, point)
+        for batch in batches:
+            task = submit(run_batch, scenario, spec.options, [point for _, point in batch])
+            in_flight[task] = batch
             while len(in_flight) >= window:
-                for future in wait_first(list(in_flight)):
-                    run_done, point_done = in_flight.pop(future)
-                    store.append(run_done, point_done, future.result())
-                    bar.update()
+                collect(wait_first(list(in_flight)))
         while in_flight:
-            for future in wait_first(list(in_flight)):
-                run_done, point_done = in_flight.pop(future)
-                store.append(run_done, point_done, future.result())
-                bar.update()
+            collect(wait_first(list(in_flight)))
     finally:
         for future in in_flight:
             future.cancel()
@@ -70,7 +93,8 @@ def _processes(pending, scenario, spec, store, bar, workers):
     context = multiprocessing.get_context("fork" if sys.platform == "linux" else "spawn")
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
         _windowed(pool.submit, pending, scenario, spec, store, bar, 2 * workers,
-                  lambda futures: wait(futures, return_when=FIRST_COMPLETED).done)
+                  lambda futures: wait(futures, return_when=FIRST_COMPLETED).done,
+                  batch_size(len(pending), workers))
 
 
 def _dask(pending, scenario, spec, store, bar, address):
@@ -81,10 +105,11 @@ def _dask(pending, scenario, spec, store, bar, address):
                              "(pip install 'halfcar[dask]')") from None
     client = address if isinstance(address, Client) else Client(address)
     try:
-        window = 2 * max(1, sum(client.nthreads().values()))
+        threads = max(1, sum(client.nthreads().values()))
         _windowed(lambda f, *a: client.submit(f, *a, pure=False), pending, scenario, spec,
-                  store, bar, window,
-                  lambda futures: dask_wait(futures, return_when="FIRST_COMPLETED").done)
+                  store, bar, 2 * threads,
+                  lambda futures: dask_wait(futures, return_when="FIRST_COMPLETED").done,
+                  batch_size(len(pending), threads))
     finally:
         if not isinstance(address, Client):
             client.close()
