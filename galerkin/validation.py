@@ -47,6 +47,7 @@ anything else for a flag (``"no"`` is not False).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass
 
@@ -355,8 +356,8 @@ def _check_profile_samples(scenario):
         finite = all(math.isfinite(t) for t in kinks)
         if finite:
             with np.errstate(all="ignore"):
-                samples = [profile.polynomial(t) for t in [0.0] + kinks]
-            finite = all(np.all(np.isfinite(sample)) for sample in samples)
+                samples = profile.samples(np.array([0.0] + kinks))  # one call: all of them
+            finite = bool(np.all(np.isfinite(samples)))
     except (ArithmeticError, FloatingPointError):
         finite = False
     if not finite:
@@ -424,11 +425,19 @@ def free_flight_zeros(vehicle):
     guard's state (0, 0) holds (its road block is decoupled there): 2.7e-8
     1/s for the paper's vehicle, 2.3e-3 with ``c = 600 m``.
     """
-    import scipy.linalg as la
-
     from .vehicle import suspension_matrices
 
-    mass, damping, stiffness = suspension_matrices(vehicle)
+    # kept per suspension (a sweep over the tyre or the road asks again and again)
+    return _free_flight_zeros(*(matrix.tobytes() for matrix in suspension_matrices(vehicle)))
+
+
+@functools.lru_cache(maxsize=64)
+def _free_flight_zeros(mass, damping, stiffness):
+    """:func:`free_flight_zeros` of the vehicle matrices given as bytes (4 x 4 each)."""
+    import scipy.linalg as la
+
+    mass, damping, stiffness = (np.frombuffer(matrix).reshape(4, 4)
+                                for matrix in (mass, damping, stiffness))
     # divided as galerkin.stability.first_order_matrix divides, so that the
     # round-off is the guard's own
     first_order = np.block([[np.zeros((4, 4)), np.eye(4)],
