@@ -73,6 +73,7 @@ import scipy.sparse.linalg as spla
 
 from .errors import UnresolvedTimeStepError
 from .road_profile import ParabolicBumps
+from .setup_cache import cached
 from .vehicle import suspension_matrices, tyre_base_rows
 
 RATE_STEP_OK = 1.0
@@ -102,8 +103,13 @@ def tyre_inverse_mass(system):
     """``mu``: the largest spectral radius of ``W(s) = -G_s M^-1 H_s^T``, 1/kg.
 
     Over the contact states with a wheel on the road (module docstring).
-    ``0`` if no state has one.
+    ``0`` if no state has one. Kept per system (:mod:`galerkin.setup_cache`).
     """
+    return cached(system, ("tyre inverse mass",), lambda: _tyre_inverse_mass(system),
+                  any_size=True)
+
+
+def _tyre_inverse_mass(system):
     load = system.tyre_load.T  # (size, 2)
     mass = system.mass
     if sp.issparse(mass):
