@@ -209,6 +209,27 @@ def test_skeleton_and_step_series_agree_with_the_matrix_exponential():
             assert abs(solution.value(theta, wheel) - exact[wheel]) <= 1e-13 * np.abs(exact).max()
 
 
+@pytest.mark.parametrize("rate_scale", [1.0, 8.0])
+def test_partial_steps_from_the_taylor_stack_match_the_matrix_exponential(rate_scale):
+    """propagate() within a step: the stored Taylor stack (rate h <= 1) and, when the
+    rate bound rules it out (rate_scale 8: rate h > 1), the loop or expm - both
+    agree with expm to round-off (3e-16 measured; 1e-14 of the state allowed)."""
+    system = system_of(5, "odd")
+    matrix = augmented_matrix(system, (1, 0))
+    rate = float(np.abs(la.eigvals(matrix)).max())
+    h = 0.5 / rate
+    rows = verifying_rows(system)
+    propagator = DensePropagator(matrix, h, rows, rate=rate * rate_scale)
+    assert (propagator._taylor_stack() is not None) == (rate_scale == 1.0)
+    z = la.expm(matrix * 0.003) @ state_on_the_bump(system)
+    for tau in (0.0, 1e-3 * h, 0.37 * h, 0.999 * h):
+        exact = la.expm(matrix * tau) @ z
+        assert np.abs(propagator.propagate(z, tau) - exact).max() <= 1e-14 * np.abs(z).max()
+        series = propagator.series(z, tau)
+        assert np.abs(series.sum(axis=0) - rows @ exact).max() \
+            <= 1e-14 * np.abs(rows @ z).max()
+
+
 def test_unresolved_modes_are_bounded():
     """The guard of the modal propagation bounds what the modes faster than the grid
     add to the verifying values, at every instant of a step."""

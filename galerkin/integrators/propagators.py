@@ -39,6 +39,9 @@ SERIES_TERMS = 80
 """Most Taylor terms of a step's solution (:meth:`DensePropagator.series`)."""
 SERIES_TOLERANCE = 1e-12
 """Relative agreement of the series' end value with the exact one (:class:`StepSolution`)."""
+TAYLOR_DIMENSION = 100
+"""Largest augmented dimension whose propagator stores the Taylor stack
+``(A h)^k / k!`` (:meth:`DensePropagator._taylor_terms`; about 20 m^2 numbers)."""
 
 
 class WorkBuffers(threading.local):
@@ -204,6 +207,7 @@ class DensePropagator(Propagator):
         self.rate = rate
         self.dimension = matrix.shape[0]
         self._squares = [la.expm(matrix * step)]  # P^(2^l)
+        self._taylor = None                         # (A h)^k / k!, stacked
         self._block_powers = []                     # (P^block)^(2^l), transposed
 
     @property
@@ -308,10 +312,17 @@ class DensePropagator(Propagator):
         ``sum_k (A tau)^k z / k!``, to the term where ``(rate tau)^k / k!``
         falls below ``2^-60`` (the solution's time derivatives grow like
         ``rate^k``; measured: it agrees with ``expm`` to 3e-16 of each part
-        of the state); any other the matrix exponential.
+        of the state), from the stored powers (:meth:`_taylor_terms`) when
+        ``tau <= h``; any other the matrix exponential.
         """
         if abs(tau - self.step) <= 4.0 * np.finfo(float).eps * self.step:
             return self.phi @ z
+        if 0.0 <= tau <= self.step:
+            terms = self._taylor_terms(z, tau / self.step)
+            if terms is not None:
+                total = terms.sum(axis=0)
+                if np.abs(terms[-1]).max() <= 2.0**-52 * np.abs(total).max():
+                    return total
         if self.rate is not None and 0.0 <= self.rate * tau <= 1.0:
             total, term, bound = z.copy(), z, 1.0
             for k in range(1, SERIES_TERMS):
@@ -322,6 +333,40 @@ class DensePropagator(Propagator):
                 if bound <= 2.0**-60 and np.abs(term).max() <= 2.0**-52 * np.abs(total).max():
                     return total
         return la.expm(self.matrix * tau) @ z
+
+    def _taylor_terms(self, z, u):
+        """The terms ``u^k (A h)^k z / k!``, ``k = 0 .. K``, shape (K + 1, m), or None.
+
+        From the stored stack of ``(A h)^k / k!`` (:meth:`_taylor_stack`): two
+        matrix products instead of ``K`` in a Python loop. ``K`` is where
+        ``(rate h)^K / K!`` falls below ``2^-60``, so for ``u <= 1`` the
+        series is as long as :meth:`propagate`'s loop needs. None where
+        there is no stack (``rate h > 1``, or a large system).
+        """
+        stack = self._taylor_stack()
+        if stack is None:
+            return None
+        terms = (stack @ z).reshape(-1, self.dimension)
+        terms *= (u ** np.arange(terms.shape[0]))[:, None]
+        return terms
+
+    def _taylor_stack(self):
+        """``[(A h)^0 / 0!; (A h)^1 / 1!; ..; (A h)^K / K!]``, shape ((K + 1) m, m) (cached)."""
+        if self._taylor is None:
+            x = None if self.rate is None else self.rate * self.step
+            if x is None or not 0.0 <= x <= 1.0 or self.dimension > TAYLOR_DIMENSION:
+                self._taylor = False
+            else:
+                terms, bound = 1, x
+                while bound > 2.0**-60 and terms < SERIES_TERMS:
+                    terms += 1
+                    bound *= x / terms
+                blocks = [np.eye(self.dimension)]
+                scaled = self.matrix * self.step
+                for k in range(1, terms + 1):
+                    blocks.append(scaled @ blocks[-1] / k)
+                self._taylor = np.concatenate(blocks)
+        return None if self._taylor is False else self._taylor
 
     def step_solution(self, z, span, end):
         """``Qbar_j`` on the step of ``span`` s from ``z`` (:class:`StepSolution`)."""
@@ -346,6 +391,13 @@ class DensePropagator(Propagator):
         ndarray, shape (K, count), or None if the terms did not fall off.
         """
         rows = self.rows[:count]
+        if span <= self.step:
+            powers = self._taylor_terms(z, span / self.step)
+            if powers is not None:
+                terms = powers @ rows.T  # (K + 1, count)
+                magnitude = np.abs(terms).sum(axis=1)
+                if magnitude[-1] + magnitude[-2] <= 2.0**-56 * magnitude.sum():
+                    return terms
         terms = [rows @ z]
         size = np.abs(terms[0]).sum()
         x = z
@@ -399,5 +451,5 @@ class StepSolution:
         return total
 
 
-__all__ = ["BLOCK_TARGET", "SERIES_TERMS", "SERIES_TOLERANCE", "Propagator", "DensePropagator",
-           "StepSolution"]
+__all__ = ["BLOCK_TARGET", "SERIES_TERMS", "SERIES_TOLERANCE", "TAYLOR_DIMENSION", "Propagator",
+           "DensePropagator", "StepSolution"]
