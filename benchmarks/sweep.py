@@ -1,16 +1,27 @@
 """Sweep throughput: ``python benchmarks/sweep.py [--runs N] [--sobol N] [--out DIR]``.
 
-Measures, on this machine, the runs per second of a sweep of the paper's model (odd basis,
-N = 5, event integrator, 5 s) with 1 and 2 local worker processes, and the wall time of a
-Sobol study (Saltelli design over speed, right-bump height and tyre damping, ``N (D + 2)``
-runs). Targets (issue 15): at least 300 runs per second on 2 cores, a Sobol study of 10^4
-runs in under a minute. Each run is ``simulate(record="summary")``. Writes ``sweep.json`` to DIR (default ``benchmarks/results``).
+Measures, on this machine:
+
+* one summary-only run of the paper's example (``simulate(record="summary")``, odd basis,
+  N = 5, event integrator, 5 s) on one core, median and best of 50: *cold* (the set-up cache
+  of :mod:`galerkin.setup_cache` cleared before each run: a sweep over vehicle or road
+  parameters) and *warm* (a sweep over speed, profile or duration, whose runs share the
+  coupled system). Target (issue 15): at most 3 ms.
+* the runs per second of a sweep over the speed (2-4 m/s, random design) with 1 and 2 local
+  worker processes, including the sweep's own work (design, journal, Parquet, progress).
+  Target: at least 300 runs per second on 2 cores.
+* the wall time of a Sobol study with its analysis (Saltelli design over speed, right-bump
+  height and tyre damping, ``N (D + 2)`` runs; ``--sobol 2048`` is 10,240 runs). Target: a
+  10^4-run study in under a minute.
+
+Writes ``sweep.json`` to DIR (default ``benchmarks/results``).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import statistics
 import sys
 import tempfile
 import time
@@ -18,7 +29,27 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from galerkin import paper_scenario, simulate  # noqa: E402
+from galerkin.setup_cache import SETUP_CACHE  # noqa: E402
 from galerkin.sweep import SweepSpec, run_sweep  # noqa: E402
+from galerkin.threads import single_threaded_blas  # noqa: E402
+
+
+def summary_run_ms(repeats=50):
+    """Median and best wall time (ms) of a summary run of the paper's example, cold and warm."""
+    scenario = paper_scenario()
+    simulate(scenario, record="summary")  # imports and first-call costs
+    times = {"cold": [], "warm": []}
+    with single_threaded_blas():
+        for _ in range(repeats):
+            for kind in ("cold", "warm"):  # interleaved: the machine's load hits both
+                if kind == "cold":
+                    SETUP_CACHE.clear()
+                started = time.perf_counter()
+                simulate(scenario, record="summary")
+                times[kind].append(1e3 * (time.perf_counter() - started))
+    return {kind: {"median": statistics.median(values), "best": min(values)}
+            for kind, values in times.items()}
 
 
 def throughput(runs, workers):
@@ -51,12 +82,18 @@ def sobol_study(base_samples, workers):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=200)
-    parser.add_argument("--sobol", type=int, default=256,
-                        help="Sobol base samples (runs = 5 x this); 2000 gives 10^4 runs")
+    parser.add_argument("--runs", type=int, default=3000,
+                        help="runs of the throughput sweeps (enough for a steady rate)")
+    parser.add_argument("--sobol", type=int, default=2048,
+                        help="Sobol base samples, a power of 2 (runs = 5 x this); 2048 gives 10240 runs")
     parser.add_argument("--out", default=str(Path(__file__).parent / "results"))
     arguments = parser.parse_args(argv)
     results = {"runs": arguments.runs}
+    single = summary_run_ms()
+    results["summary_run_ms"] = single
+    for kind in ("cold", "warm"):
+        print(f"summary run, {kind} set-up: {single[kind]['median']:.2f} ms median, "
+              f"{single[kind]['best']:.2f} ms best (target <= 3)")
     for workers in (1, 2):
         rate = throughput(arguments.runs, workers)
         results[f"runs_per_second_{workers}_workers"] = rate
