@@ -35,6 +35,7 @@ import numpy as np
 
 from galerkin import paper_scenario, simulate
 from galerkin.errors import ParameterError
+from galerkin.setup_cache import SETUP_CACHE
 from galerkin.stability import check_discretisation
 from galerkin.system import CoupledSystem
 from galerkin.threads import single_threaded_blas
@@ -143,7 +144,10 @@ def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
 
     Contenders, timed in ``repeat`` interleaved rounds (:func:`interleaved_times`)
     with BLAS on one thread: ``simulate(scenario)`` (full output),
-    ``simulate(scenario, record="summary")`` (no histories), ``solve_ivp``
+    ``simulate(scenario, record="summary")`` (no histories), both from scratch
+    (the set-up cache of :mod:`galerkin.setup_cache` cleared before each), the
+    summary run again with the set-up shared (``"event_summary_warm"``: a
+    sweep's run over speed or profile), ``solve_ivp``
     DOP853 at rtol 1e-10, atol 1e-12 with terminal events and restarts at the
     kinks, recording every output (:func:`~verification.references.solve_ivp_reference`),
     one write of the full output's bytes into fresh memory (:func:`write_once`)
@@ -180,9 +184,17 @@ def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
         ``"tighter_switch_agreement_s"``.
     """
     scenario = paper_scenario() if scenario is None else scenario
+
+    def cold(**options):
+        """A run from scratch: the set-up cache (galerkin.setup_cache) cleared first."""
+        SETUP_CACHE.clear()
+        return simulate(scenario, **options)
+
     contenders = {
-        "event_full": lambda: simulate(scenario),
-        "event_summary": lambda: simulate(scenario, record="summary"),
+        "event_full": lambda: cold(),
+        "event_summary": lambda: cold(record="summary"),
+        # a sweep's run over speed or profile: the coupled system's set-up is shared
+        "event_summary_warm": lambda: simulate(scenario, record="summary"),
         "solve_ivp_dop853": lambda: solve_ivp_reference(scenario, record_outputs=True),
     }
     if paper_procedure:
@@ -585,6 +597,8 @@ def readme_speed_text(example, cost):
         ("`event`, full output", median["event_full"], "-"),
         ('`event`, `record="summary"` (no histories)', median["event_summary"],
          summary_switches),
+        ('`event`, `record="summary"`, set-up shared (a sweep over speed or profile)',
+         median["event_summary_warm"], summary_switches),
         ("`solve_ivp` DOP853, rtol 1e-10, atol 1e-12, events, restarts at kinks, every output "
          "recorded", ivp, f"{example['switch_agreement_s']:.1e} s"),
         ("the paper's procedure, dt = 1e-4 s", median["paper_procedure"],
@@ -608,7 +622,10 @@ def readme_speed_text(example, cost):
         f"{targets['switch_agreement_s']:g} s "
         f"({_verdict(example['switch_agreement_s'] <= targets['switch_agreement_s'])}); "
         f"the summary mode within {1e3 * targets['event_summary_s']:g} ms "
-        f"({_verdict(median['event_summary'] <= targets['event_summary_s'])}). "
+        f"({_verdict(median['event_summary'] <= targets['event_summary_s'])} from scratch, "
+        f"{_verdict(median['event_summary_warm'] <= targets['event_summary_s'])} with the "
+        "set-up shared). Runs from scratch clear the set-up cache (`galerkin/setup_cache.py`) "
+        "first. "
         f"What bounds the rest: the output histories ({megabytes:.1f} MB) take "
         f"{1e3 * example['output_cost_s']:.1f} of the {1e3 * median['event_full']:.1f} ms "
         "(full run minus summary run), "

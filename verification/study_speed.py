@@ -98,6 +98,8 @@ def side_by_side_section(quick):
     megabytes = data["output_bytes"] / 1e6
     labels = {"event_full": "event integrator, full output (simulate)",
               "event_summary": "event integrator, record='summary' (no histories)",
+              "event_summary_warm": "the same, set-up shared (a sweep's run over speed or "
+                                    "profile, galerkin/setup_cache.py)",
               "solve_ivp_dop853": "solve_ivp DOP853, rtol 1e-10, atol 1e-12, events, "
                                   "restarts at kinks, every output recorded",
               "output_write": f"one write of the full output's {megabytes:.1f} MB into fresh "
@@ -126,7 +128,9 @@ def side_by_side_section(quick):
            "1e-10 is `solve_ivp`'s own error" if "tighter_rtol" in data else "")
         + f". What bounds the remaining time: the summary run (the same propagation, contact "
         f"detection and switch location, no histories) takes {1e3 * median['event_summary']:.1f} "
-        f"ms; forming the {megabytes:.1f} MB of output histories takes the other "
+        f"ms from scratch and {1e3 * median['event_summary_warm']:.1f} ms when the coupled "
+        "system's set-up is shared, as in a sweep over speed or profile (the runs from scratch "
+        "clear the set-up cache first); forming the {megabytes:.1f} MB of output histories takes the other "
         f"{1e3 * data['output_cost_s']:.1f} ms, {100 * output_share:.0f}% of the full run, where "
         f"one bare write of as many bytes into fresh memory takes "
         f"{1e3 * median['output_write']:.1f} ms: the output costs "
