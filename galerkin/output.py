@@ -24,15 +24,14 @@ figures; the verification report). :class:`OutputSet` writes it as a unit:
   user's notes) are left alone; stale members of the previous set are not;
 * files and directories are created with the process's umask.
 
-A lock is a ``.halfcar.lock`` file in the target held with ``flock``: the
+A lock is a ``.halfcar.lock`` file in the target held with ``flock``
+(:class:`~galerkin.directory_lock.DirectoryLock`): the
 operating system releases it when the process ends, however it ends.
 """
 
 from __future__ import annotations
 
 import contextlib
-import errno
-import fcntl
 import hashlib
 import json
 import os
@@ -45,6 +44,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .directory_lock import DirectoryLock
 from .errors import OutputLocationError, OutputLockedError, TerminationRequested
 from .road_profile import WHEELS
 
@@ -267,38 +267,12 @@ class OutputSet:
             self._created.append(path)
 
     def _acquire_lock(self):
-        path = self.directory / LOCK
-        for _ in range(10):
-            handle = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
-            try:
-                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except OSError as error:
-                holder = ""
-                with contextlib.suppress(OSError, ValueError):
-                    holder = os.pread(handle, 64, 0).decode("ascii").strip()
-                os.close(handle)
-                if error.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
-                    raise OutputLockedError(
-                        self.name, str(self.directory),
-                        "a directory no other halfcar run is writing into (it is locked by "
-                        + (f"process {holder}" if holder else "another process")
-                        + f" through {path}); wait until that run ends or choose another "
-                        "directory") from None
-                raise
-            # the file may have been removed by its previous holder between our
-            # open and flock; then the lock protects nothing - try again
-            try:
-                same = os.stat(path).st_ino == os.fstat(handle).st_ino
-            except FileNotFoundError:
-                same = False
-            if same:
-                os.ftruncate(handle, 0)
-                os.pwrite(handle, f"{os.getpid()}\n".encode("ascii"), 0)
-                self._lock = (handle, path)
-                return
-            os.close(handle)
-        raise OutputLockedError(self.name, str(self.directory),  # pragma: no cover
-                                "a directory whose lock file other runs leave alone")
+        def refusal(holder, path):
+            return OutputLockedError(
+                self.name, str(self.directory),
+                f"a directory no other halfcar run is writing into (it is locked by {holder} "
+                f"through {path}); wait until that run ends or choose another directory")
+        self._lock = DirectoryLock(self.directory, LOCK, refusal).acquire()
 
     def _remove_leftovers(self):
         """Staging and trash directories of runs that were killed (we hold the lock)."""
@@ -398,13 +372,9 @@ class OutputSet:
             self._created = []
 
     def _release(self):
-        if self._lock is None:
-            return
-        handle, path = self._lock
-        self._lock = None
-        with contextlib.suppress(OSError):
-            os.unlink(path)
-        os.close(handle)  # closing releases the flock
+        if self._lock is not None:
+            self._lock, lock = None, self._lock
+            lock.release()
 
     def __enter__(self):
         self._signals = termination_as_exception()

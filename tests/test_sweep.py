@@ -129,6 +129,32 @@ def test_two_worker_processes_give_the_serial_results(tmp_path):
     assert without_timing(parallel) == without_timing(serial)
 
 
+def test_a_killed_sweeps_lock_goes_with_its_process(tmp_path):
+    """The lock is an flock: a writer killed with SIGKILL leaves nothing to take over."""
+    import signal
+    import subprocess
+    import sys
+
+    holder = subprocess.Popen(
+        [sys.executable, "-c",
+         "import sys, time\n"
+         "from galerkin.directory_lock import DirectoryLock\n"
+         "DirectoryLock(sys.argv[1], '.sweep.lock', RuntimeError).acquire()\n"
+         "print('held', flush=True)\n"
+         "time.sleep(60)\n", str(tmp_path)],
+        stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        with pytest.raises(SweepLockedError, match=f"process {holder.pid} holds"):
+            run_sweep(spec_of(GRID), tmp_path, workers=1, quiet=True)
+    finally:
+        holder.send_signal(signal.SIGKILL)
+        holder.wait()
+    assert (tmp_path / ".sweep.lock").exists()  # left behind, but no longer held
+    rows = run_sweep(spec_of(GRID), tmp_path, workers=1, quiet=True)
+    assert [row["status"] for row in rows] == ["ok"] * 4
+
+
 def test_batches_of_runs_give_the_serial_results(tmp_path, monkeypatch):
     """Runs sent three to a task (the last task shorter) come back in their places."""
     from galerkin.sweep import execute

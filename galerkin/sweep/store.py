@@ -8,8 +8,9 @@ A sweep directory holds
 * ``results.parquet`` - the same rows sorted by run index (Apache Parquet,
   through pyarrow), rewritten atomically every :data:`PARQUET_EVERY` rows and
   at the end;
-* ``.sweep.lock`` while a sweep writes: a second sweep is refused with the
-  holder's process id; a lock whose process is gone is taken over.
+* ``.sweep.lock`` while a sweep writes (:class:`~galerkin.directory_lock.DirectoryLock`,
+  the output sets' lock): a second sweep is refused with the holder's process id;
+  the lock goes with its process, however that ends.
 
 A rerun with the same specification skips the runs already in the journal.
 """
@@ -20,10 +21,9 @@ import csv
 import json
 import math
 import os
-import socket
-import time
 from pathlib import Path
 
+from ..directory_lock import DirectoryLock
 from ..errors import ParameterError
 from .run import STATUS_COLUMNS, SUMMARY_COLUMNS
 from .spec import INTEGER_OPTIONS
@@ -36,16 +36,6 @@ LOCK_FILE = ".sweep.lock"
 
 class SweepLockedError(ParameterError):
     """Another live sweep is writing the same results."""
-
-
-def _alive(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # exists, owned by someone else
-        return True
-    return True
 
 
 class SweepStore:
@@ -99,35 +89,17 @@ class SweepStore:
         return False
 
     def _lock(self):
-        path = self.directory / LOCK_FILE
-        record = {"pid": os.getpid(), "host": socket.gethostname(), "since": time.time()}
-        for _ in range(2):
-            try:
-                descriptor = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-            except FileExistsError:
-                try:
-                    holder = json.loads(path.read_text())
-                except (OSError, ValueError):
-                    holder = {}
-                same_host = holder.get("host") == socket.gethostname()
-                if holder.get("pid") and (not same_host or _alive(int(holder["pid"]))):
-                    raise SweepLockedError(
-                        "--out", str(self.directory),
-                        f"a directory no other sweep is writing (process {holder['pid']} on "
-                        f"{holder.get('host', '?')} holds {path}; wait for it, or delete the "
-                        "lock file if that sweep is gone)") from None
-                path.unlink(missing_ok=True)  # stale: its process is gone
-                continue
-            with os.fdopen(descriptor, "w") as handle:
-                json.dump(record, handle)
-            self._locked = True
-            return
-        raise SweepLockedError("--out", str(self.directory), "a lock that can be taken")
+        def refusal(holder, path):
+            return SweepLockedError(
+                "--out", str(self.directory),
+                f"a directory no other sweep is writing ({holder} holds {path}; wait for "
+                "that sweep to end)")
+        self._directory_lock = DirectoryLock(self.directory, LOCK_FILE, refusal).acquire()
 
     def _unlock(self):
-        if getattr(self, "_locked", False):
-            (self.directory / LOCK_FILE).unlink(missing_ok=True)
-            self._locked = False
+        lock, self._directory_lock = getattr(self, "_directory_lock", None), None
+        if lock is not None:
+            lock.release()
 
     def _check_spec(self):
         path = self.directory / "spec.json"
