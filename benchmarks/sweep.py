@@ -14,7 +14,8 @@ Measures, on this machine:
   height and tyre damping, ``N (D + 2)`` runs; ``--sobol 2048`` is 10,240 runs). Target: a
   10^4-run study in under a minute.
 
-Writes ``sweep.json`` to DIR (default ``benchmarks/results``).
+Writes ``sweep.json`` to DIR (default ``benchmarks/results``); ``--readme`` prints the
+README's paragraph from it (``tests/test_sweep.py`` checks that the README has it).
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ from galerkin import paper_scenario, simulate  # noqa: E402
 from galerkin.setup_cache import SETUP_CACHE  # noqa: E402
 from galerkin.sweep import SweepSpec, run_sweep  # noqa: E402
 from galerkin.threads import single_threaded_blas  # noqa: E402
+from verification.benchmark import readme_sweep_text  # noqa: E402
 
 
 def summary_run_ms(repeats=50):
@@ -87,7 +89,12 @@ def main(argv=None):
     parser.add_argument("--sobol", type=int, default=2048,
                         help="Sobol base samples, a power of 2 (runs = 5 x this); 2048 gives 10240 runs")
     parser.add_argument("--out", default=str(Path(__file__).parent / "results"))
+    parser.add_argument("--readme", action="store_true",
+                        help="print the README's sweep paragraph from the results in --out")
     arguments = parser.parse_args(argv)
+    if arguments.readme:
+        print(readme_sweep_text(json.loads((Path(arguments.out) / "sweep.json").read_text())))
+        return
     results = {"runs": arguments.runs}
     single = summary_run_ms()
     results["summary_run_ms"] = single

@@ -222,3 +222,19 @@ def test_cli_sweep_writes_results_map_and_sensitivity(tmp_path, capsys):
 def test_cli_sweep_bad_input_exits_2(tmp_path, capsys):
     status = main(["sweep", "--vary", "speed=4:2", "--out", str(tmp_path / "x"), "--quiet"])
     assert status == 2 and "vary.speed.high" in capsys.readouterr().err
+
+
+def test_readme_sweep_paragraph_is_the_committed_benchmark():
+    """The README's sweep throughput is benchmarks/results/sweep.json, as printed by
+    python benchmarks/sweep.py --readme."""
+    import json
+    from pathlib import Path
+
+    from verification.benchmark import readme_sweep_text
+
+    root = Path(__file__).resolve().parents[1]
+    results = json.loads((root / "benchmarks" / "results" / "sweep.json").read_text())
+    assert results["sobol_runs"] >= 10**4 and results["runs"] >= 1000
+    prose = " ".join((root / "README.md").read_text().split())
+    assert " ".join(readme_sweep_text(results).split()) in prose, \
+        "README sweep paragraph: run python benchmarks/sweep.py --readme"

@@ -646,3 +646,31 @@ def readme_speed_text(example, cost):
     return "\n".join(lines) + "\n\n" + "\n\n".join(
         textwrap.fill(paragraph, 100, break_on_hyphens=False, break_long_words=False)
         for paragraph in paragraphs)
+
+
+SWEEP_TARGETS = {"summary_run_ms": 3.0, "runs_per_second_2_workers": 300.0,
+                 "sobol_seconds_per_10k_runs": 60.0}
+"""Issue 15's targets: a summary run, sweep throughput on 2 cores, a 10^4-run Sobol study."""
+
+
+def readme_sweep_text(results):
+    """The README's sweep-throughput paragraph from ``benchmarks/sweep.py``'s ``sweep.json``."""
+    single, targets = results["summary_run_ms"], SWEEP_TARGETS
+    rate1, rate2 = (results[f"runs_per_second_{n}_workers"] for n in (1, 2))
+    paragraph = (
+        "Sweeps (`python benchmarks/sweep.py`, `benchmarks/results/sweep.json`): a summary run "
+        f"of the paper's example takes {single['cold']['median']:.1f} ms from scratch and "
+        f"{single['warm']['median']:.1f} ms with the set-up shared, as in a sweep over speed or "
+        f"profile (medians; target {targets['summary_run_ms']:g} ms: "
+        f"{_verdict(single['cold']['median'] <= targets['summary_run_ms'])} from scratch, "
+        f"{_verdict(single['warm']['median'] <= targets['summary_run_ms'])} shared); a sweep "
+        f"of {results['runs']} runs over the speed, with its journal, Parquet file and "
+        f"progress, makes {rate1:.0f} runs/s on one worker process and {rate2:.0f} on two "
+        f"(target {targets['runs_per_second_2_workers']:g} on this 2-core machine: "
+        f"{_verdict(rate2 >= targets['runs_per_second_2_workers'])}); a Sobol study of "
+        f"{results['sobol_runs']} runs over speed, bump height and tyre damping (each run's "
+        f"system differs: set-up from scratch) takes {results['sobol_seconds']:.1f} s with its "
+        f"analysis on two workers (target: 10^4 runs within "
+        f"{targets['sobol_seconds_per_10k_runs']:g} s: "
+        f"{_verdict(results['sobol_seconds_per_10k_runs'] <= targets['sobol_seconds_per_10k_runs'])}).")
+    return textwrap.fill(paragraph, 100, break_on_hyphens=False, break_long_words=False)
