@@ -19,8 +19,10 @@ from matplotlib.figure import Figure as MplFigure  # noqa: E402
 from galerkin.scenario import paper_scenario  # noqa: E402
 from verification.runs import Runner  # noqa: E402
 from verification.study import StudyResult  # noqa: E402
-from verification.study_cross_model import (FEM_FINEST, LEVELS, Setting,  # noqa: E402
-                                            alpha_decay_rate, cross_model_study, run_label)
+from verification.cross_model.levels import FEM_FINEST, LEVELS  # noqa: E402
+from verification.cross_model.setting import Setting, run_label  # noqa: E402
+from verification.cross_model.spectra import alpha_decay_rate  # noqa: E402
+from verification.study_cross_model import cross_model_study  # noqa: E402
 
 
 @pytest.fixture(scope="module")
