@@ -10,6 +10,7 @@ from .setting import run_label
 
 
 def _num(value):
+    """``value`` as a plain float or int for JSON (None stays None)."""
     if value is None:
         return None
     return float(value) if isinstance(value, (float, np.floating)) else int(value)
