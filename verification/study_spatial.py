@@ -48,7 +48,10 @@ Structure
 ``measure_*`` functions compute (one record per part of the study);
 ``*_section`` functions turn a record into a :class:`~verification.study.Section`
 (paragraph, checks, tables, figures, data); :func:`spatial_study` runs the
-measurements and merges the sections in report order.
+measurements and merges the sections in report order. Every dynamic run is a
+:class:`~verification.runs.Run` simulated once by the study's
+:class:`~verification.runs.Runner` (:meth:`StudyInputs.dynamic_run`), which
+keeps only its :class:`DynamicOutcome`.
 """
 
 from __future__ import annotations
@@ -63,7 +66,6 @@ import scipy.linalg as la
 
 from fem_reference.mesh import interval_element_counts, mandatory_nodes, patch_points, subdivide
 from fem_reference.road_model_fem import fem_road, fem_road_on_nodes
-from galerkin import simulate
 from galerkin.road_models.sine import galerkin_road
 from galerkin.scenario import paper_scenario
 from galerkin.stability import UnstableDiscretisationWarning
@@ -72,6 +74,7 @@ from galerkin.system import CoupledSystem
 from galerkin.threads import single_threaded_blas
 
 from .convergence import fitted_order, grid_convergence_index, observed_order_pairwise
+from .runs import Run, Runner
 from .references import (EXACT_TERMS, beam_frequencies, exact_first_bump_peak_force,
                          exact_static_terms, fem_frequencies, static_tyre_force)
 from .study import Check, Figure, Section, Table, merge_sections
@@ -203,41 +206,76 @@ def self_similar_nodes(scenario, factor):
     return subdivide(breaks, counts * factor)
 
 
-def dynamic_run(scenario, **options):
-    """Run :func:`galerkin.simulate` and extract the dynamic QoIs.
+@dataclass(frozen=True)
+class DynamicOutcome:
+    """What the study keeps of one dynamic run (:func:`dynamic_outcome`).
 
-    Unstable discretisations (the FE road on some meshes, docs/model.md §2.7)
-    are integrated anyway: the study reports what they do, and the stability
-    check that :func:`~galerkin.simulate` runs is recorded with the QoIs.
-
-    Returns
-    -------
-    dict
-        QoIs (s, N, m/s^2), the switch sequence ``[(wheel, contact), ...]``,
-        the switch instants (s), the tyre-force history ``forces`` (K, 2), N,
-        the integrator settings and ``stability`` (the recorded check).
+    Attributes
+    ----------
+    contact_loss_left, contact_loss_right : float
+        Contact-loss time per wheel, s.
+    first_separation : float
+        First separation instant, s.
+    peak_force_left, peak_force_right : float
+        Largest tyre force per wheel, N.
+    peak_body_acceleration : float
+        Largest ``|body vertical acceleration|``, m/s^2.
+    peak_body_acceleration_time : float
+        When it is attained, s.
+    switches : int
+        Number of contact switches.
+    sequence : list of (int, bool)
+        ``(wheel, contact)`` of each switch.
+    switch_times : ndarray
+        The switch instants, s.
+    forces : ndarray, shape (K, 2)
+        Tyre forces at the output instants, N.
+    settings : dict
+        The integrator's record (``SimulationResult.integrator``).
+    stability : dict
+        The stability check that :func:`galerkin.simulate` ran (``settings["stability_check"]``).
     """
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UnstableDiscretisationWarning)
-        result = simulate(scenario, allow_unstable=True, **options)
+
+    contact_loss_left: float
+    contact_loss_right: float
+    first_separation: float
+    peak_force_left: float
+    peak_force_right: float
+    peak_body_acceleration: float
+    peak_body_acceleration_time: float
+    switches: int
+    sequence: list
+    switch_times: np.ndarray
+    forces: np.ndarray
+    settings: dict
+    stability: dict
+
+    def qoi(self, key):
+        """The quantity named ``key`` (one of :data:`DYNAMIC_QOIS`, ``"peak_force_right"``,
+        ``"switches"``), in its unit (:data:`QOI_LABELS`)."""
+        return getattr(self, key)
+
+
+def dynamic_outcome(result):
+    """The :class:`DynamicOutcome` of a :class:`~galerkin.result.SimulationResult`."""
     forces = result.tyre_forces
     body = np.abs(result.body_acceleration)
     loss = result.contact_loss_time
-    return {
-        "contact_loss_left": loss["left"],
-        "contact_loss_right": loss["right"],
-        "first_separation": result.first_separation_time,
-        "peak_force_left": float(forces[:, 0].max()),
-        "peak_force_right": float(forces[:, 1].max()),
-        "peak_body_acceleration": float(body.max()),
-        "peak_body_acceleration_time": float(result.times[int(np.argmax(body))]),
-        "switches": len(result.switches),
-        "sequence": [(s.wheel, s.contact) for s in result.switches],
-        "switch_times": np.array([s.time for s in result.switches]),
-        "forces": forces,
-        "settings": result.integrator,
-        "stability": result.integrator["stability_check"],
-    }
+    return DynamicOutcome(
+        contact_loss_left=loss["left"],
+        contact_loss_right=loss["right"],
+        first_separation=result.first_separation_time,
+        peak_force_left=float(forces[:, 0].max()),
+        peak_force_right=float(forces[:, 1].max()),
+        peak_body_acceleration=float(body.max()),
+        peak_body_acceleration_time=float(result.times[int(np.argmax(body))]),
+        switches=len(result.switches),
+        sequence=[(s.wheel, s.contact) for s in result.switches],
+        switch_times=np.array([s.time for s in result.switches]),
+        forces=forces,
+        settings=result.integrator,
+        stability=result.integrator["stability_check"],
+    )
 
 
 def rms_difference(a, b):
@@ -408,12 +446,28 @@ class StudyInputs:
         The paper's example (5 s).
     window : Scenario
         The same, shortened to :data:`DYNAMIC_DURATION` for the dynamic runs.
+    runner : verification.runs.Runner
+        Simulates each dynamic run once and keeps its :class:`DynamicOutcome`.
     """
 
     plan: Plan
     quick: bool
     scenario: object
     window: object
+    runner: Runner
+
+    def dynamic_run(self, scenario, road="galerkin", **options):
+        """The :class:`DynamicOutcome` of ``simulate(scenario, road=road, **options)``.
+
+        The run is a :class:`~verification.runs.Run` with ``allow_unstable=True``:
+        unstable discretisations (the FE road on some meshes, docs/model.md §2.7)
+        are integrated anyway - the study reports what they do, and the stability
+        check that :func:`~galerkin.simulate` runs is kept in the outcome.
+        """
+        run = Run.of(scenario, road, allow_unstable=True, **options)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UnstableDiscretisationWarning)
+            return self.runner(run)
 
 
 @dataclass(frozen=True)
@@ -916,7 +970,7 @@ class GalerkinDynamics:
     modes : dict
         Family (``"odd"``, ``"full"``) -> tuple of ``N``.
     runs : dict
-        Family -> list of :func:`dynamic_run` records, coarse to fine.
+        Family -> list of :class:`DynamicOutcome`, coarse to fine.
     analyses : dict
         ``(family, qoi)`` -> ``(values, analysis)`` for :data:`DYNAMIC_QOIS`.
     rms : dict
@@ -941,12 +995,12 @@ class GalerkinDynamics:
     def finest_pair_spread(self, family):
         """Largest change of a switch QoI between the two finest levels, s."""
         family_runs = self.runs[family]
-        return max(abs(family_runs[-1][key] - family_runs[-2][key]) for key in SWITCH_QOIS)
+        return max(abs(family_runs[-1].qoi(key) - family_runs[-2].qoi(key)) for key in SWITCH_QOIS)
 
     @property
     def basis_defect(self):
         """Largest switch-QoI difference of the finest odd and complete bases, s."""
-        return max(abs(self.runs["odd"][-1][key] - self.finest_full[key])
+        return max(abs(self.runs["odd"][-1].qoi(key) - self.finest_full.qoi(key))
                    for key in SWITCH_QOIS)
 
 
@@ -954,18 +1008,18 @@ def measure_galerkin_dynamics(inputs):
     """Run both sine bases on the window: :class:`GalerkinDynamics`."""
     plan, window = inputs.plan, inputs.window
     modes = {"odd": plan.odd_modes, "full": plan.full_modes}
-    runs = {family: [dynamic_run(window, modes=n, basis=family, substeps=1)
+    runs = {family: [inputs.dynamic_run(window, modes=n, basis=family, substeps=1)
                      for n in modes[family]] for family in FAMILIES}
     analyses, rms, rms_levels, summary_rows = {}, {}, {}, []
     for family, label in FAMILIES.items():
         family_runs = runs[family]
         h = 1.0 / np.array(modes[family], dtype=float)
         for key in DYNAMIC_QOIS:
-            values = np.array([run[key] for run in family_runs])
+            values = np.array([run.qoi(key) for run in family_runs])
             analysis = analyse_sequence(h, values)
             analyses[(family, key)] = (values, analysis)
             summary_rows.append(_summary_row(label, key, values, analysis))
-        rms[family] = np.array([rms_difference(run["forces"], family_runs[-1]["forces"])
+        rms[family] = np.array([rms_difference(run.forces, family_runs[-1].forces)
                                 for run in family_runs])
         rms_levels[family] = _rms_rows(modes[family], h, rms[family], "finest level")
         summary_rows.append([label, QOI_LABELS["rms_force"][0], "N", "finest level", 0.0, 0.0,
@@ -981,7 +1035,7 @@ def galerkin_dynamics_section(inputs, dynamics):
         tables += _family_tables(inputs, dynamics, family)
     data = {"dynamic_galerkin": {
         family: {"modes": list(dynamics.modes[family]),
-                 **{key: [run[key] for run in dynamics.runs[family]]
+                 **{key: [run.qoi(key) for run in dynamics.runs[family]]
                     for key in DYNAMIC_QOIS + ("switches", "peak_force_right")}}
         for family in FAMILIES}}
     text = (_galerkin_dynamics_text(dynamics) + "\n\n" + _basis_cost_text(dynamics))
@@ -999,10 +1053,10 @@ def _family_tables(inputs, dynamics, family):
         level_rows += _level_rows(QOI_LABELS[key][0], modes, h, values, analysis)
     level_rows += dynamics.rms_levels[family][0]
     rms = dynamics.rms[family]
-    raw = [[n, run["contact_loss_left"], run["contact_loss_right"], run["first_separation"],
-            run["switches"], run["peak_force_left"], run["peak_force_right"],
-            run["peak_body_acceleration"], float(rms[i]),
-            rms_difference(run["forces"], dynamics.finest_full["forces"])]
+    raw = [[n, run.contact_loss_left, run.contact_loss_right, run.first_separation,
+            run.switches, run.peak_force_left, run.peak_force_right,
+            run.peak_body_acceleration, float(rms[i]),
+            rms_difference(run.forces, dynamics.finest_full.forces)]
            for i, (n, run) in enumerate(zip(modes, family_runs))]
     return [
         Table(f"spatial_dynamic_{family}_levels",
@@ -1033,7 +1087,7 @@ def _galerkin_dynamics_checks(inputs, dynamics):
         note="the paper's basis changes the switch QoIs by more than three times the "
              "discretisation uncertainty of the complete basis: the defect is resolved; "
              "measured 11 (quick) and 37 (full)"))
-    body = np.array([run["peak_body_acceleration"] for run in dynamics.runs["full"]])
+    body = np.array([run.peak_body_acceleration for run in dynamics.runs["full"]])
     checks.append(Check("complete basis: peak body acceleration, relative change between the "
                         "two finest levels", float(abs(body[-1] - body[-2]) / body[-1]),
                         0.0, 1e-5, note="smooth QoI (body response): converges fast and "
@@ -1044,18 +1098,18 @@ def _galerkin_dynamics_checks(inputs, dynamics):
 def _run_setting_checks(inputs, dynamics):
     """``substeps=1`` against the automatic choice, and the window against the 5-s run."""
     plan = inputs.plan
-    automatic = dynamic_run(inputs.window, modes=plan.substep_check_modes, basis="full")
+    automatic = inputs.dynamic_run(inputs.window, modes=plan.substep_check_modes, basis="full")
     single = dynamics.runs["full"][list(plan.full_modes).index(plan.substep_check_modes)]
-    substep_difference = (float(np.max(np.abs(automatic["switch_times"] - single["switch_times"])))
-                          if automatic["sequence"] == single["sequence"] else math.inf)
-    long_run = dynamic_run(inputs.scenario, modes=plan.odd_modes[0], basis="odd")
+    substep_difference = (float(np.max(np.abs(automatic.switch_times - single.switch_times)))
+                          if automatic.sequence == single.sequence else math.inf)
+    long_run = inputs.dynamic_run(inputs.scenario, modes=plan.odd_modes[0], basis="odd")
     short_run = dynamics.runs["odd"][0]
-    window_difference = (max(abs(long_run[key] - short_run[key]) for key in
+    window_difference = (max(abs(long_run.qoi(key) - short_run.qoi(key)) for key in
                              SWITCH_QOIS + ("peak_force_left", "peak_force_right",
                                             "peak_body_acceleration"))
-                         if long_run["sequence"] == short_run["sequence"] else math.inf)
+                         if long_run.sequence == short_run.sequence else math.inf)
     return (
-        Check(f"substeps = 1 vs automatic ({automatic['settings']['substeps']}), complete N = "
+        Check(f"substeps = 1 vs automatic ({automatic.settings['substeps']}), complete N = "
               f"{plan.substep_check_modes}: max switch-instant difference", substep_difference,
               0.0, 1e-10, "s", note="exact propagator: the internal step only matters for "
               "detection; same sequence and instants to round-off (inf = different sequence); "
@@ -1069,14 +1123,14 @@ def _run_setting_checks(inputs, dynamics):
 def _galerkin_dynamics_text(dynamics):
     """The paragraph on the non-monotone convergence of the switch QoIs in N."""
     odd, full = dynamics.runs["odd"], dynamics.runs["full"]
-    body = np.array([run["peak_body_acceleration"] for run in full])
+    body = np.array([run.peak_body_acceleration for run in full])
     spread = {family: dynamics.finest_pair_spread(family) for family in FAMILIES}
 
     def levels(family):
         return ", ".join(str(n) for n in dynamics.modes[family])
 
     def qoi_list(family_runs, key):
-        return ", ".join(f"{run[key]:.7f}" for run in family_runs)
+        return ", ".join(f"{run.qoi(key):.7f}" for run in family_runs)
 
     return f"""
 **Dynamic QoIs, sine bases (exact propagation, t <= {DYNAMIC_DURATION:g} s).** The convergence
@@ -1105,8 +1159,8 @@ not be read as error bars.
 def _basis_cost_text(dynamics):
     """The paragraph on the model error of the paper's odd basis."""
     basis_defect, full_spread = dynamics.basis_defect, dynamics.finest_pair_spread("full")
-    basis_rms = rms_difference(dynamics.runs["odd"][-1]["forces"],
-                               dynamics.finest_full["forces"])
+    basis_rms = rms_difference(dynamics.runs["odd"][-1].forces,
+                               dynamics.finest_full.forces)
     return f"""
 **Cost of the paper's basis.** The odd basis forces equal deflection under both wheels.
 At the finest levels it moves the switch QoIs by up to {basis_defect:.2e} s against the
@@ -1126,16 +1180,16 @@ class FeDynamics:
     Attributes
     ----------
     runs : list
-        :func:`dynamic_run` records per element count, rho_inf =
+        :class:`DynamicOutcome` per element count, rho_inf =
         :data:`FE_SPECTRAL_RADIUS`.
-    same_integrator : dict
+    same_integrator : DynamicOutcome
         The finest complete basis integrated like the FE road (event-implicit).
     reference_label : str
         How the tables name ``same_integrator``.
     stability : list of tuple
         Per mesh: ``(max Re(lambda) 1/s, its frequency rad/s, contact state)``.
     undamped : list
-        Runs with rho_inf = 1 (None where not run).
+        :class:`DynamicOutcome` with rho_inf = 1 per element count (None where not run).
     h : ndarray
         Largest element length per mesh, m.
     analyses : dict
@@ -1163,37 +1217,38 @@ class FeDynamics:
 
     def finest_difference(self, reference):
         """Largest switch-QoI difference of the finest mesh to ``reference`` (a run), s."""
-        return max(abs(self.runs[-1][key] - reference[key]) for key in SWITCH_QOIS)
+        return max(abs(self.runs[-1].qoi(key) - reference.qoi(key)) for key in SWITCH_QOIS)
 
 
 def measure_fe_dynamics(inputs, dynamics):
     """Run the FE road and its same-integrator reference: :class:`FeDynamics`."""
     plan, window = inputs.plan, inputs.window
-    runs = [dynamic_run(window, road="fem", elements=e, integrator="event-implicit",
-                        spectral_radius=FE_SPECTRAL_RADIUS) for e in plan.fem_elements]
-    same_integrator = dynamic_run(window, modes=plan.full_modes[-1], basis="full",
-                                  integrator="event-implicit",
-                                  spectral_radius=FE_SPECTRAL_RADIUS)
-    stability = [(run["stability"].get("max_real_part_1_s", math.nan),
-                  run["stability"].get("worst_frequency_rad_s", math.nan),
-                  tuple(run["stability"].get("worst_state", ()))) for run in runs]
-    undamped = ([dynamic_run(window, road="fem", elements=e, integrator="event-implicit",
-                             spectral_radius=1.0) for e in plan.fem_elements]
+    runs = [inputs.dynamic_run(window, road="fem", elements=e, integrator="event-implicit",
+                               spectral_radius=FE_SPECTRAL_RADIUS) for e in plan.fem_elements]
+    same_integrator = inputs.dynamic_run(window, modes=plan.full_modes[-1], basis="full",
+                                         integrator="event-implicit",
+                                         spectral_radius=FE_SPECTRAL_RADIUS)
+    stability = [(run.stability.get("max_real_part_1_s", math.nan),
+                  run.stability.get("worst_frequency_rad_s", math.nan),
+                  tuple(run.stability.get("worst_state", ()))) for run in runs]
+    undamped = ([inputs.dynamic_run(window, road="fem", elements=e,
+                                    integrator="event-implicit", spectral_radius=1.0)
+                 for e in plan.fem_elements]
                 if plan.undamped_fe else [None] * len(plan.fem_elements))
     h = np.array([float(np.diff(fem_road(inputs.scenario, e).nodes).max())
                   for e in plan.fem_elements])
     reference_label = f"complete N = {plan.full_modes[-1]}, same integrator"
     analyses, summary_rows = {}, []
     for key in DYNAMIC_QOIS:
-        values = np.array([run[key] for run in runs])
-        analysis = analyse_sequence(h, values, same_integrator[key], reference_label)
+        values = np.array([run.qoi(key) for run in runs])
+        analysis = analyse_sequence(h, values, same_integrator.qoi(key), reference_label)
         analyses[key] = (values, analysis)
         summary_rows.append(_summary_row("FEM (mesh rule)", key, values, analysis))
-    rms = np.array([rms_difference(run["forces"], same_integrator["forces"]) for run in runs])
+    rms = np.array([rms_difference(run.forces, same_integrator.forces) for run in runs])
     rms_levels = _rms_rows(plan.fem_elements, h, rms, reference_label)
     summary_rows.append(["FEM (mesh rule)", "RMS tyre-force difference", "N", reference_label,
                          float(rms[-1]), float(rms[-1]), rms_levels[1]] + [None] * 8)
-    offsets = {key: same_integrator[key] - dynamics.finest_full[key] for key in SWITCH_QOIS}
+    offsets = {key: same_integrator.qoi(key) - dynamics.finest_full.qoi(key) for key in SWITCH_QOIS}
     return FeDynamics(runs=runs, same_integrator=same_integrator,
                       reference_label=reference_label, stability=stability, undamped=undamped,
                       h=h, analyses=analyses, rms=rms, rms_levels=rms_levels, offsets=offsets,
@@ -1221,10 +1276,10 @@ def fe_dynamics_section(inputs, dynamics, fe):
     )
     data = {"dynamic_fem": {
         "elements": list(plan.fem_elements), "h_m": fe.h.tolist(),
-        **{key: [run[key] for run in fe.runs] for key in DYNAMIC_QOIS + ("switches",)},
+        **{key: [run.qoi(key) for run in fe.runs] for key in DYNAMIC_QOIS + ("switches",)},
         "stability": [list(s) for s in fe.stability],
-        "undamped_switches": [None if u is None else u["switches"] for u in fe.undamped],
-        "same_integrator": {key: fe.same_integrator[key] for key in SWITCH_QOIS},
+        "undamped_switches": [None if u is None else u.switches for u in fe.undamped],
+        "same_integrator": {key: fe.same_integrator.qoi(key) for key in SWITCH_QOIS},
         "time_integration_offset_s": fe.offsets}}
     return Section(text=_fe_dynamics_text(plan, dynamics, fe),
                    checks=_fe_dynamics_checks(inputs, dynamics, fe), tables=tables,
@@ -1237,14 +1292,14 @@ def _fe_level_table(inputs, dynamics, fe):
     rows = []
     for i, (elements, run) in enumerate(zip(plan.fem_elements, fe.runs)):
         growth, frequency, state = fe.stability[i]
-        rows.append([elements, float(fe.h[i]), run["contact_loss_left"],
-                     run["contact_loss_right"], run["first_separation"], run["switches"],
-                     run["sequence"] == finest_full["sequence"], run["peak_force_left"],
-                     run["peak_body_acceleration"],
-                     rms_difference(run["forces"], fe.same_integrator["forces"]),
-                     rms_difference(run["forces"], finest_full["forces"]),
+        rows.append([elements, float(fe.h[i]), run.contact_loss_left,
+                     run.contact_loss_right, run.first_separation, run.switches,
+                     run.sequence == finest_full.sequence, run.peak_force_left,
+                     run.peak_body_acceleration,
+                     rms_difference(run.forces, fe.same_integrator.forces),
+                     rms_difference(run.forces, finest_full.forces),
                      growth, frequency, str(state),
-                     None if fe.undamped[i] is None else fe.undamped[i]["switches"]])
+                     None if fe.undamped[i] is None else fe.undamped[i].switches])
     return Table(
         "spatial_dynamic_fem_levels",
         f"FE road: dynamic QoIs (event-implicit, rho_inf = {FE_SPECTRAL_RADIUS:g}, "
@@ -1265,9 +1320,10 @@ def _fe_level_table(inputs, dynamics, fe):
 def _fe_comparison_table(plan, dynamics, fe):
     """Switch QoIs of the complete basis (both integrators) and the two finest meshes."""
     finest_full, same = dynamics.finest_full, fe.same_integrator
-    rows = [[QOI_LABELS[key][0], finest_full[key], same[key], fe.offsets[key]]
-            + [run[key] for run in fe.runs[-2:]]
-            + [fe.runs[-1][key] - same[key], fe.runs[-1][key] - finest_full[key]]
+    rows = [[QOI_LABELS[key][0], finest_full.qoi(key), same.qoi(key), fe.offsets[key]]
+            + [run.qoi(key) for run in fe.runs[-2:]]
+            + [fe.runs[-1].qoi(key) - same.qoi(key),
+               fe.runs[-1].qoi(key) - finest_full.qoi(key)]
             for key in SWITCH_QOIS]
     return Table(
         "spatial_fem_vs_galerkin",
@@ -1285,12 +1341,12 @@ def _fe_comparison_table(plan, dynamics, fe):
 def _fe_dynamics_checks(inputs, dynamics, fe):
     """Switch sequences and QoIs of the finest meshes, and the exact first-bump peak force."""
     plan = inputs.plan
-    mismatched = sum(run["sequence"] != dynamics.finest_full["sequence"]
+    mismatched = sum(run.sequence != dynamics.finest_full.sequence
                      for run in fe.runs[-2:])
     peak_exact, peak_wheel = exact_first_bump_peak_force(inputs.scenario)
     peak_key = ("peak_force_left", "peak_force_right")[peak_wheel]
-    peak_values = [run[peak_key] for family in dynamics.runs.values() for run in family] \
-        + [run[peak_key] for run in fe.runs]
+    peak_values = [run.qoi(peak_key) for family in dynamics.runs.values() for run in family] \
+        + [run.qoi(peak_key) for run in fe.runs]
     return (
         Check("FE road, two finest meshes: switch sequences differing from the Galerkin's",
               mismatched, 0, 0, note=f"with rho_inf = {FE_SPECTRAL_RADIUS:g} the FE run has "
@@ -1334,7 +1390,7 @@ def _fe_stability_text(plan, fe):
     if plan.undamped_fe:
         text += (
             " Without numerical damping (rho_inf = 1) the meshes give "
-            + ", ".join(f"{u['switches']}" for u in fe.undamped)
+            + ", ".join(f"{u.switches}" for u in fe.undamped)
             + " switches instead of four, stable meshes as well as unstable ones: the "
             "trapezoidal limit leaves the unresolved FE modes undamped, the tyre damper sees "
             "them through the beam's point velocity, and the wheels chatter around each "
@@ -1373,7 +1429,7 @@ def _dynamic_figure(dynamics, fe):
         modes = np.array(dynamics.modes[family], dtype=float)
         runs = dynamics.runs[family]
         for key in SWITCH_QOIS:
-            values = np.array([run[key] for run in runs])
+            values = np.array([run.qoi(key) for run in runs])
             difference = np.abs(values[:-1] - values[-1])
             axis.loglog(modes[:-1], np.maximum(difference, 1e-16), styles[key],
                         label=QOI_LABELS[key][0])
@@ -1382,7 +1438,7 @@ def _dynamic_figure(dynamics, fe):
                     label="RMS tyre-force difference (right axis)")
         twin.set_ylabel("RMS dF, N")
         _reference_slope(axis, modes[:-1], modes[0],
-                         abs(runs[0]["first_separation"] - runs[-1]["first_separation"]), -2,
+                         abs(runs[0].first_separation - runs[-1].first_separation), -2,
                          "N^-2")
         axis.axhline(SWITCH_AGREEMENT_BAND, color="0.6", lw=0.8)
         axis.set_xlabel("N")
@@ -1397,10 +1453,10 @@ def _dynamic_figure(dynamics, fe):
             draw_family(axis, family)
         axis = axes[2]
         for key in SWITCH_QOIS:
-            values = np.array([run[key] for run in fe.runs])
-            axis.loglog(fe.h, np.maximum(np.abs(values - fe.same_integrator[key]), 1e-16),
+            values = np.array([run.qoi(key) for run in fe.runs])
+            axis.loglog(fe.h, np.maximum(np.abs(values - fe.same_integrator.qoi(key)), 1e-16),
                         styles[key], label=QOI_LABELS[key][0] + " (same integrator)")
-            axis.loglog(fe.h, np.maximum(np.abs(values - dynamics.finest_full[key]), 1e-16),
+            axis.loglog(fe.h, np.maximum(np.abs(values - dynamics.finest_full.qoi(key)), 1e-16),
                         styles[key][0] + ":", color="0.4")
         axis.axhline(SWITCH_AGREEMENT_BAND, color="0.6", lw=0.8)
         axis.set_xlabel("largest element h, m")
@@ -1445,7 +1501,8 @@ def spatial_study(quick=False):
     plan = QUICK if quick else FULL
     scenario = paper_scenario()
     inputs = StudyInputs(plan=plan, quick=quick, scenario=scenario,
-                         window=scenario.replace(duration=DYNAMIC_DURATION))
+                         window=scenario.replace(duration=DYNAMIC_DURATION),
+                         runner=Runner(keep=dynamic_outcome))
     with single_threaded_blas():
         exact = exact_static_series(scenario)
         galerkin_static = measure_galerkin_static(inputs, exact)
