@@ -458,6 +458,14 @@ def check_guard_precision(system):
     shows as a growing mode (the issue's ``suspension_half_spacing = 600``
     case: +2.3e-3 1/s, "unstable").
     """
+    from .setup_cache import cached
+
+    # a system that passed once passes again (a refusal raises, and is not kept)
+    cached(system, ("guard precision",), lambda: _check_guard_precision(system) or True,
+           any_size=True)
+
+
+def _check_guard_precision(system):
     from .stability import RIGID_TOLERANCE
 
     for quantity in guard_quantities(system):
