@@ -1,4 +1,5 @@
-"""The spatial-convergence study (verification/study_spatial.py), quick version.
+"""The spatial-convergence study (verification/study_spatial.py, parts in
+verification/spatial/), quick version.
 
 The study runs once per module (about 20 s). Every check it reports must
 pass, and the key numbers are asserted against the *same* bands the report
@@ -20,8 +21,10 @@ from galerkin.scenario import paper_scenario  # noqa: E402
 from verification.study import StudyResult  # noqa: E402
 from verification.references import (EXACT_TERMS, beam_frequencies,  # noqa: E402
                                      exact_first_bump_peak_force, exact_static_terms)
-from verification.study_spatial import (QUICK, analyse_sequence, spatial_study,  # noqa: E402
-                                        tail_sums)
+from verification.spatial.plan import QUICK  # noqa: E402
+from verification.spatial.sequence_analysis import analyse_sequence  # noqa: E402
+from verification.spatial.statics import tail_sums  # noqa: E402
+from verification.study_spatial import spatial_study  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,16 @@
+"""Report section: the convergence summary of every QoI."""
+
+from __future__ import annotations
+
+from ..study import Section, Table
+from .rows import SUMMARY_COLUMNS
+
+
+def summary_section(parts):
+    """The convergence summary of every QoI, from the measurement records in report order."""
+    rows = [row for part in parts for row in part.summary_rows]
+    return Section(tables=(Table(
+        "spatial_summary", "Convergence summary of every QoI", SUMMARY_COLUMNS, rows,
+        note="Orders in h (1/N for the sine bases, largest element for the "
+             "FE road). Celik's ratio is ~1 by construction for a constant "
+             "refinement ratio; compare the two triplet orders instead."),))
