@@ -25,6 +25,23 @@ The element count of the mesh is therefore exactly the ``elements``
 requested; :data:`MAX_ELEMENTS` caps it (round-off grows with the element
 count, see ``tests/test_fem_roundoff.py``).
 
+Shortest element. By rule 3 every interval of two or more elements has
+elements at least half the longest, and the longest is at least
+``L / elements``, so no such element is shorter than
+``L / (2 MAX_ELEMENTS)`` (1.8 mm on the paper's 15 m beam). Only a short
+mandatory interval - half a contact patch, the gap between the patches, or
+between a patch and a beam end - can make a shorter one, and
+:func:`check_patch_geometry` refuses that: the Hermite shape functions carry
+a round-off growing like the cube of ``L`` over the element length
+(:mod:`fem_reference.hermite_beam`), measured on meshes down to that length
+(4096 elements, ``tests/test_fem_roundoff.py``). Below it the results go
+wrong: on the paper's beam a patch of 0.5 mm (elements of 0.25 mm) already
+makes the dense eigenvalues of the stability guard report a growing mode of
++4 1/s where the energy-consistent reading is passive, 0.1 mm a growth of
++2000 1/s, and 2.5 um a singular basis. The bound, a patch at least
+``L / MAX_ELEMENTS`` wide (3.7 mm), leaves a factor of 7 in length (350 in
+round-off) to the first failure.
+
 >>> from galerkin.scenario import paper_scenario
 >>> nodes = road_mesh_nodes(paper_scenario(), elements=7)
 >>> nodes.round(3).tolist()
@@ -49,6 +66,48 @@ the element count (5e-10 m at 4096), see ``tests/test_fem_roundoff.py``."""
 
 MERGE_TOLERANCE = 1e-9
 """Mandatory points closer than this fraction of ``L`` are merged."""
+
+SHORTEST_ELEMENT = 1.0 / (2 * MAX_ELEMENTS)
+"""Shortest element, as a fraction of the beam length ``L``, that the mesh rule
+may make: what it makes with :data:`MAX_ELEMENTS` elements (module docstring)."""
+
+
+def check_patch_geometry(scenario):
+    """Raise ParameterError if the patches would force an element shorter than the
+    :data:`SHORTEST_ELEMENT` fraction of the beam (see the module docstring).
+
+    The intervals the patches make: half a patch, ``b_L / 2`` (names
+    ``vehicle.wheel_width``); the gap between the two patches, ``2 b - b_L``
+    (``vehicle.wheel_width``, which closes it); the gap between a patch and a
+    beam end, ``L/2 - b - b_L/2`` (``vehicle.wheel_half_track``). A gap below
+    the merge tolerance is no interval (the points merge) and is accepted.
+    """
+    vehicle, length = scenario.vehicle, scenario.road_beam.length
+    width, half_track = vehicle.wheel_width, vehicle.wheel_half_track
+    shortest = SHORTEST_ELEMENT * length
+    if not 0.5 * width >= shortest:
+        raise ParameterError(
+            "vehicle.wheel_width", width,
+            f"at least road_beam.length / {MAX_ELEMENTS} = {2 * shortest:.3g} m for the FE road "
+            f"(half a patch is an interval of the mesh; an element shorter than "
+            f"{shortest:.3g} m, L / {2 * MAX_ELEMENTS}, makes the cubic-Hermite basis lose "
+            "its precision to round-off - see fem_reference.mesh)")
+    merged = MERGE_TOLERANCE * length
+    between = 2.0 * half_track - width
+    if merged < between < shortest:
+        raise ParameterError(
+            "vehicle.wheel_width", width,
+            f"at most 2 * wheel_half_track - road_beam.length / {2 * MAX_ELEMENTS} = "
+            f"{2.0 * half_track - shortest:.6g} m for the FE road (the gap between the two "
+            f"patches, {between:.3g} m, would be an element shorter than {shortest:.3g} m)")
+    to_end = 0.5 * length - half_track - 0.5 * width
+    if merged < to_end < shortest:
+        raise ParameterError(
+            "vehicle.wheel_half_track", half_track,
+            f"at most road_beam.length / 2 - wheel_width / 2 - road_beam.length / "
+            f"{2 * MAX_ELEMENTS} = {0.5 * length - 0.5 * width - shortest:.6g} m for the FE "
+            f"road (the gap between a patch and the beam end, {to_end:.3g} m, would be an "
+            f"element shorter than {shortest:.3g} m)")
 
 
 def patch_points(scenario):
@@ -213,6 +272,7 @@ def road_mesh_nodes(scenario, elements, extra_points=()):
     ndarray, shape (elements + 1,)
         Node positions, m.
     """
+    check_patch_geometry(scenario)
     points = np.concatenate((patch_points(scenario), np.asarray(extra_points, float)))
     return graded_nodes(scenario.road_beam.length, points, elements)
 

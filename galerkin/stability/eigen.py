@@ -11,7 +11,11 @@ eigenvalues other than the rigid-body zeros, by one of :data:`METHODS`:
 ``"structured"`` (the default for large systems)
     Exact as well, in ``O(n^2)`` after one symmetric eigen-decomposition of
     the road alone (:func:`~galerkin.stability.matrices.road_modes`): the
-    secular equation of :mod:`galerkin.stability.structured`.
+    secular equation of :mod:`galerkin.stability.structured`. Asked for by
+    name where it does not apply (a road whose damping is not proportional
+    to its mass) or where its roots do not certify, it raises
+    :class:`~galerkin.errors.ParameterError` naming ``method`` (``"auto"``
+    falls back to ``"dense"`` instead).
 ``"auto"``
     ``"dense"`` up to a first-order size of :data:`DENSE_LIMIT`, else
     ``"structured"`` (falling back to ``"dense"`` when the road's damping is
@@ -98,9 +102,13 @@ def _eigenvalues(system, state, method, modes):
         modes = road_modes(system.road) if modes is None else modes
         values, rigid = structured_eigenvalues(system, state, modes)
         return values, rigid, "structured"
-    except (NoStructure, np.linalg.LinAlgError):
+    except (NoStructure, np.linalg.LinAlgError) as error:
         if method == "structured":
-            raise
+            raise ParameterError(
+                "method", method,
+                f"'auto' (which falls back to the dense method) or 'dense' for this system: "
+                f"the structured method does not apply in contact state {state} ({error})"
+            ) from None
         values, rigid = dense_eigenvalues(system, state)
         return values, rigid, "dense"
 
