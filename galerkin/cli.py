@@ -14,9 +14,11 @@ Exit status (:data:`EXIT_CODES`; a bad input never shows a traceback):
     bad input, named with its value and what is allowed: a parameter or
     option, what the values imply together (:mod:`galerkin.validation`), a
     step the resolution guard refuses (:mod:`galerkin.resolution`, see
-    ``--allow-unresolved``), a result that would not be finite, or an output
-    location that is not a writable directory, is being written by another
-    run, or holds a fuller report - all checked before the run;
+    ``--allow-unresolved``), a run estimated longer than ten minutes
+    (:mod:`galerkin.cost`, see ``--allow-long``), a result that would not be
+    finite, or an output location that is not a writable directory, is being
+    written by another run, or holds a fuller report - all checked before
+    the run;
 3
     contact chattering (:class:`~galerkin.errors.ChatteringError`);
 4
@@ -24,8 +26,10 @@ Exit status (:data:`EXIT_CODES`; a bad input never shows a traceback):
 70
     an internal error - a defect; the message and traceback ask for a report;
 130, 143
-    interrupted by SIGINT (Ctrl-C) or SIGTERM: temporary files are removed and
-    an earlier output set is left complete;
+    interrupted by SIGINT (Ctrl-C) or SIGTERM, within a fraction of a second
+    however long the computation's current call (it runs in a child process
+    that is killed: :mod:`galerkin.interrupt`): temporary files are removed
+    and an earlier output set is left complete;
 141
     stdout was closed before the output was written (``| head``).
 """
@@ -45,6 +49,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .interrupt import call_interruptibly
 from .errors import ChatteringError, ParameterError, TerminationRequested
 from .integrators import METHODS
 from .road_models import BASES, TYRE_READINGS, road_model_names, road_option_names
@@ -134,6 +139,7 @@ def build_parser():
                      help="run the paper (or event-implicit) integrator even if its step "
                           "does not resolve the contact's time scales (a warning goes to "
                           "stderr)")
+    _add_allow_long(sim)
     sim.set_defaults(handler=_simulate)
     stab = commands.add_parser(
         "stability", help="eigenvalues of the coupled system in every contact state: the "
@@ -146,6 +152,8 @@ def build_parser():
                            "road's modes) or auto (default: dense for small systems)")
     stab.add_argument("--json", action="store_true",
                       help="print the results as JSON on stdout (and nothing else)")
+    stab.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    _add_allow_long(stab)
     stab.set_defaults(handler=_stability)
     rep = commands.add_parser(
         "report", help="run the verification studies on the paper's example and write "
@@ -165,6 +173,13 @@ def build_parser():
     _add_reference_commands(commands)
     _add_sweep_command(commands)
     return parser
+
+
+def _add_allow_long(parser):
+    parser.add_argument("--allow-long", action="store_true",
+                        help="run even if the estimated wall time exceeds ten minutes "
+                             "(galerkin.cost; the estimate is shown for runs over a few "
+                             "seconds)")
 
 
 def _add_scenario_command(commands):
@@ -436,20 +451,40 @@ def _compare(arguments):
 
 
 def _report(arguments):
-    from verification.report import REPORT_FILE, generate_report, report_directory, study_keys
+    from verification.report import (REPORT_FILE, REPORT_MEMBERS, check_no_studies_dropped,
+                                     report_directory, study_keys)
+
+    from .output import check_output_directory, open_output_set
 
     keys = study_keys(arguments.only)
     directory = arguments.out if arguments.out is not None \
         else report_directory(arguments.quick, keys)
-    results, _ = generate_report(directory, quick=arguments.quick, keys=keys,
-                                 progress=not arguments.quiet, name="--out")
-    checks = [c for r in results for c in r.checks]
+    # generate_report's steps: the output set checked, locked and opened here;
+    # the studies run in an interruptible child that stages the files (a killed
+    # child's staging is discarded here); the set is committed here
+    check_output_directory(directory, "--out")
+    check_no_studies_dropped(directory, keys, "--out")
+    with open_output_set(directory, name="--out", kind="report",
+                         legacy_members=REPORT_MEMBERS) as output:
+        check_no_studies_dropped(directory, keys, "--out")  # again, under the lock
+        checks = call_interruptibly(staged_report, output, keys, arguments.quick,
+                                    not arguments.quiet)
     failed = [c for c in checks if not c.passed]
     print(f"{len(checks) - len(failed)}/{len(checks)} checks passed; report: "
           f"{directory}/{REPORT_FILE}")
     for check in failed:
         print(f"  FAILED: {check.name} = {check.value!r} (band {check.band_text()})")
     return 1 if failed else 0
+
+
+def staged_report(output, keys, quick, progress):
+    """Run the studies ``keys`` and stage the report's files in ``output`` (an open
+    OutputSet, committed by the caller); returns every check."""
+    from verification.report import run_studies, write_report
+
+    results = run_studies(quick=quick, keys=keys, progress=progress)
+    write_report(output, results, quick=quick)
+    return [check for result in results for check in result.checks]
 
 
 def scenario_from_arguments(arguments):
@@ -481,26 +516,40 @@ def road_options_from_arguments(arguments, road, strict=True):
     return {name: value for name, value in given.items() if name in accepted}
 
 
+def simulate_runs(scenario, separations, **options):
+    """``[simulate(scenario, separation=s, **options) for s in separations]``: the
+    runs of ``halfcar simulate`` (one, or with ``--out`` the companion too)."""
+    return [simulate(scenario, separation=separation, **options) for separation in separations]
+
+
 def _simulate(arguments):
+    from .road_models import build_road
+
     scenario = scenario_from_arguments(arguments)
     road = "rigid" if arguments.rigid_road else arguments.road
-    options = dict(road=road, integrator=arguments.integrator,
+    # built here, shared with the computing child: its matrices are not copied back
+    road_model = build_road(scenario, road, **road_options_from_arguments(arguments, road))
+    options = dict(road=road_model, integrator=arguments.integrator,
                    progress=not arguments.quiet, tyre_reading=arguments.tyre_reading,
                    allow_unstable=arguments.allow_unstable,
                    allow_unresolved=arguments.allow_unresolved,
-                   **road_options_from_arguments(arguments, road))
+                   allow_long=arguments.allow_long)
     if arguments.spectral_radius is not None:
         options["spectral_radius"] = arguments.spectral_radius
+    separations = [not arguments.no_separation]
     if arguments.out is None:
-        result = simulate(scenario, separation=not arguments.no_separation, **options)
+        result, = call_interruptibly(simulate_runs, scenario, separations, shared=(road_model,),
+                                     **options)
     else:
         from .output import SIMULATE_MEMBERS, open_output_set, write_result
 
-        # checked and locked before the runs: a bad --out costs nothing
+        # checked and locked before the runs: a bad --out costs nothing; the
+        # runs compute in a child process, the set is written here
         with open_output_set(arguments.out, name="--out", kind="simulate",
                              legacy_members=SIMULATE_MEMBERS) as output:
-            result = simulate(scenario, separation=not arguments.no_separation, **options)
-            companion = simulate(scenario, separation=arguments.no_separation, **options)
+            result, companion = call_interruptibly(
+                simulate_runs, scenario, separations + [arguments.no_separation],
+                shared=(road_model,), **options)
             write_result(output, result, companion)
         for path in output.written:
             print(f"wrote {path}", file=sys.stderr)
@@ -543,20 +592,22 @@ def _stability_report(scenario, road, arguments):
     """One road model's stability report, its inputs checked first, its numbers after."""
     from .road_models import build_road
     from .stability import stability
-    from .system import CoupledSystem
-    from .validation import check_finite_arrays, check_guard_precision
+    from .validation import check_finite_arrays
 
     road_model = build_road(scenario, road,
                             **road_options_from_arguments(arguments, road, strict=False))
-    check_guard_precision(CoupledSystem(scenario, road_model,
-                                        separation=not arguments.no_separation,
-                                        tyre_reading=arguments.tyre_reading))
     report = stability(scenario, road=road_model, separation=not arguments.no_separation,
-                       tyre_reading=arguments.tyre_reading, method=arguments.method)
+                       tyre_reading=arguments.tyre_reading, method=arguments.method,
+                       progress=not arguments.quiet, allow_long=arguments.allow_long)
     where = _non_finite_path(report.summary())
     if where:
         check_finite_arrays(scenario, {where: [math.nan]})
     return report
+
+
+def stability_reports(scenario, roads, arguments):
+    """The reports of ``halfcar stability``, one per road model (in a child process)."""
+    return [_stability_report(scenario, road, arguments) for road in roads]
 
 
 def _stability(arguments):
@@ -573,7 +624,7 @@ def _stability(arguments):
             raise ParameterError(f"--{name}", value, "a road model that takes it: "
                                  + ", ".join(r for r in road_model_names()
                                              if name in road_option_names(r)))
-    reports = [_stability_report(scenario, road, arguments) for road in roads]
+    reports = call_interruptibly(stability_reports, scenario, roads, arguments)
     stable = all(report.stable for report in reports)
     if arguments.json:
         json.dump({"scenario": scenario.name, "stable": stable,

@@ -7,6 +7,12 @@ raises :class:`UnstableDiscretisationError` unless ``allow_unstable=True``)
 and that a fixed step resolves the contact's time scales
 (:mod:`galerkin.resolution`). After integrating it checks that every history
 is finite: no result with nan or inf is returned.
+
+Before any of that it estimates the run's wall time (:mod:`galerkin.cost`):
+a run estimated longer than :data:`galerkin.cost.LONG_RUN_S` is refused with
+:class:`~galerkin.cost.LongRunError` unless ``allow_long=True``; with
+``progress=True`` a run estimated longer than a few seconds shows its
+estimate and each phase on stderr (:mod:`galerkin.phases`).
 """
 
 from __future__ import annotations
@@ -18,9 +24,11 @@ import warnings
 
 import numpy as np
 
+from .cost import check_run_cost, estimate_run
 from .errors import ParameterError, UnresolvedTimeStepWarning
 from .integrators import METHODS, Recorder, separation_intervals
 from .integrators.common import AUTO_FULL_HISTORY_SIZE
+from .phases import RunPhases, shown
 from .resolution import after_run, refusal, resolution_decision
 from .result import SimulationResult
 from .road_models import TYRE_READINGS, build_road, road_option_names
@@ -64,7 +72,7 @@ def integrator_option_names(integrator):
 def simulate(scenario=None, *, road="galerkin", integrator="event", separation=True,
              full_history=None, progress=False, tyre_reading="centre",
              check_stability=True, allow_unstable=False, allow_unresolved=False,
-             record="full", **options):
+             allow_long=False, record="full", **options):
     """Simulate the half-car on the road from its static state.
 
     In the spirit of :func:`scipy.integrate.solve_ivp`: one call, a scenario
@@ -108,6 +116,11 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
         :class:`~galerkin.errors.UnresolvedTimeStepWarning`. Without it the
         run is refused with :class:`~galerkin.errors.UnresolvedTimeStepError`.
         ``event-implicit`` without ``substeps`` chooses them itself.
+    allow_long : bool
+        Run even if the estimated wall time (:func:`galerkin.cost.estimate_run`)
+        exceeds :data:`galerkin.cost.LONG_RUN_S` (10 minutes); without it such
+        a run is refused with :class:`~galerkin.cost.LongRunError` before any
+        work.
     record : {"full", "summary"}
         ``"full"`` (default): the output histories, a :class:`SimulationResult`.
         ``"summary"``: only the summary quantities, a
@@ -129,7 +142,9 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
     SimulationResult or SimulationSummary
         ``integrator["stability_check"]`` records the stability check,
         ``integrator["resolution"]`` the resolution guard's decision
-        (``decision``, ``reason``, ``suggested_time_step_s``, ...).
+        (``decision``, ``reason``, ``suggested_time_step_s``, ...),
+        ``integrator["cost_estimate"]`` the estimate made before the run
+        (:meth:`galerkin.cost.CostEstimate.record`).
 
     Raises
     ------
@@ -138,7 +153,9 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
         (:mod:`galerkin.validation`); its subclasses
         :class:`~galerkin.errors.UnresolvedTimeStepError` (the step of a
         fixed-step integrator) and :class:`~galerkin.errors.NonFiniteResultError`
-        (a result would hold nan or inf; never returned) name the input.
+        (a result would hold nan or inf; never returned) name the input;
+        :class:`~galerkin.cost.LongRunError` a run estimated longer than
+        :data:`galerkin.cost.LONG_RUN_S` without ``allow_long``.
     UnstableDiscretisationError
         Some reachable contact state has an eigenvalue with a positive real
         part (and ``allow_unstable`` is False); the message names the state,
@@ -151,6 +168,7 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
     check_stability = flag("check_stability", check_stability)
     allow_unstable = flag("allow_unstable", allow_unstable)
     allow_unresolved = flag("allow_unresolved", allow_unresolved)
+    allow_long = flag("allow_long", allow_long)
     progress = flag("progress", progress)
     full_history = flag("full_history", full_history, allow_none=True)
     integrator = name_value("integrator", integrator, tuple(METHODS))
@@ -167,21 +185,6 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
         road_model, description=dict(road_model.description, tyre_reading=tyre_reading))
     system = CoupledSystem(scenario, road_model, separation=separation,
                            tyre_reading=tyre_reading)
-    check = {"checked": False}
-    if check_stability:
-        check_guard_precision(system)
-        report = check_discretisation(system, allow_unstable=allow_unstable)
-        worst = report.worst
-        check = {"checked": True, "stable": report.stable,
-                 "max_real_part_1_s": worst.max_real_part, "worst_state": list(worst.state),
-                 "worst_frequency_rad_s": worst.frequency,
-                 "states": [list(entry.state) for entry in report.states],
-                 "allowed_unstable": bool(allow_unstable and not report.stable)}
-        check_finite_arrays(scenario, {"largest real part of the eigenvalues":
-                                       [worst.max_real_part, worst.frequency]})
-    initial = static_state(system)
-    check_finite_arrays(scenario, {"static state": initial.coordinates,
-                                   "static tyre forces": initial.tyre_forces})
     chosen = "event-implicit" if integrator == "event" and system.sparse else integrator
     allowed = integrator_option_names(METHODS[chosen])
     for name in sorted(integrator_options):
@@ -191,23 +194,48 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
                 f"an option of the {chosen!r} integrator ({', '.join(allowed) or 'none'})"
                 + (f" or of road model {road!r} ({', '.join(sorted(road_option_names(road)))})"
                    if isinstance(road, str) else ""))
+    estimate = _estimate(system, chosen, integrator_options, check_stability)
+    check_run_cost(estimate, scenario, *size_option(road_model), allow_long=allow_long)
+    phases = RunPhases(estimate.phases, shown(estimate.total, progress))
+    if phases.show:
+        phases.announce(f"this run ({road_model.name}, {chosen}, {scenario.run.duration:g} s) "
+                        f"is {estimate.text()}")
+    check = {"checked": False}
+    if check_stability:
+        with phases.phase("stability", f"stability check of {len(system.states)} contact "
+                                       f"state(s), {2 * system.size} eigenvalues each"):
+            check_guard_precision(system)
+            report = check_discretisation(system, allow_unstable=allow_unstable)
+        worst = report.worst
+        check = {"checked": True, "stable": report.stable,
+                 "max_real_part_1_s": worst.max_real_part, "worst_state": list(worst.state),
+                 "worst_frequency_rad_s": worst.frequency,
+                 "states": [list(entry.state) for entry in report.states],
+                 "allowed_unstable": bool(allow_unstable and not report.stable)}
+        check_finite_arrays(scenario, {"largest real part of the eigenvalues":
+                                       [worst.max_real_part, worst.frequency]})
+    with phases.phase("static", "static state"):
+        initial = static_state(system)
+    check_finite_arrays(scenario, {"static state": initial.coordinates,
+                                   "static tyre forces": initial.tyre_forces})
     summary_only = check_record(record) == "summary"
     if not summary_only:
         check_history_memory(system, full_history)
-    if chosen == "event-implicit" and "substeps" not in integrator_options:
-        decision = resolution_decision(system, chosen)
-        integrator_options["substeps"] = decision["substeps"]
-        stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
-    else:
-        stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
-        decision = resolution_decision(system, chosen, getattr(stepper, "substeps", None)
-                                       if chosen == "event-implicit" else None)
+    with phases.phase("integrator", f"{chosen} integrator set-up"):
+        if chosen == "event-implicit" and "substeps" not in integrator_options:
+            decision = resolution_decision(system, chosen)
+            integrator_options["substeps"] = decision["substeps"]
+            stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
+        else:
+            stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
+            decision = resolution_decision(system, chosen, getattr(stepper, "substeps", None)
+                                           if chosen == "event-implicit" else None)
     decision = _apply_resolution(decision, chosen, scenario, allow_unresolved)
     recorder = SummaryRecorder(system) if summary_only and getattr(
         stepper, "records_summary", False) else Recorder(system, full_history=full_history)
     # The integrators work with many small products; multithreaded BLAS only
     # adds overhead there (and slows them badly on a loaded machine).
-    with single_threaded_blas():
+    with single_threaded_blas(), phases.phase("integration", "integration"):
         switches = stepper.run(recorder)
     end_time = float((scenario.run.sample_count - 1) * scenario.run.time_step)
     intervals = separation_intervals(switches, (1, 1), end_time)
@@ -216,7 +244,7 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
         warnings.warn(f"resolution guard: {updated['reason']}", UnresolvedTimeStepWarning,
                       stacklevel=2)
     settings = dict(stepper.settings(), requested=integrator, stability_check=check,
-                    resolution=updated)
+                    resolution=updated, cost_estimate=estimate.record(allow_long))
     if isinstance(recorder, SummaryRecorder):
         check_finite_arrays(scenario, {"switch instants": [s.time for s in switches]})
         return recorder.summary(scenario, road_model, settings, initial, switches)
@@ -238,6 +266,29 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
         separation_intervals=intervals,
     )
     return SimulationSummary.from_result(result) if summary_only else result
+
+
+def size_option(road_model):
+    """``(name, value)`` of the option that sets the road model's size (``modes``,
+    ``elements``), or ``(None, None)``: what a long run's error blames."""
+    description = road_model.description
+    for name in ("modes", "elements"):
+        if name in description:
+            return name, description[name]
+    return None, None
+
+
+def _estimate(system, integrator, options, check_stability):
+    """The run's :class:`~galerkin.cost.CostEstimate` (options not yet validated:
+    a value the integrator will reject counts as its default)."""
+    substeps = options.get("substeps")
+    if isinstance(substeps, bool) or not isinstance(substeps, int) or not 1 <= substeps <= 100000:
+        substeps = None
+    propagation = options.get("propagation", "auto")
+    if propagation not in ("auto", "expm", "modal"):
+        propagation = "auto"
+    return estimate_run(system, integrator, substeps=substeps, propagation=propagation,
+                        check_stability=check_stability)
 
 
 def _apply_resolution(decision, integrator, scenario, allow_unresolved):

@@ -5,6 +5,12 @@ a scenario and a road model; :func:`analyse_stability` analyses a system
 already built. For every contact state they report the largest real part,
 the frequency of that worst mode and its shape in the wheel regions
 (:class:`~galerkin.stability.records.StabilityReport`).
+
+:func:`stability` checks first what :func:`galerkin.simulate` checks before
+its guard: that the eigenvalues can resolve the growth tolerance at all
+(:func:`galerkin.validation.check_guard_precision`), and that the analysis is
+not estimated longer than :data:`galerkin.cost.LONG_RUN_S` (FE road with 4096
+elements: 3.5 minutes, the road's modes; ``allow_long=True`` past the limit).
 """
 
 from __future__ import annotations
@@ -14,11 +20,14 @@ import time
 
 import numpy as np
 
+from ..cost import CostEstimate, check_run_cost, is_diagonal, shape_seconds, stability_seconds
 from ..errors import ParameterError
+from ..phases import RunPhases, shown
 from ..road_models import build_road
 from ..scenario import Scenario, paper_scenario
 from ..system import CONTACT_STATES, CoupledSystem
 from ..threads import single_threaded_blas
+from ..validation import check_guard_precision, flag
 from .eigen import DENSE_LIMIT, METHODS, eigenvalues
 from .matrices import road_modes
 from .records import StabilityReport, StateStability
@@ -94,18 +103,31 @@ def _analyse(system, states, method, shapes, tolerance, keep_eigenvalues):
 
 
 def stability(scenario=None, *, road="galerkin", separation=True, tyre_reading="centre",
-              method="auto", shapes=True, tolerance=GROWTH_TOLERANCE, **road_options):
+              method="auto", shapes=True, tolerance=GROWTH_TOLERANCE, progress=False,
+              allow_long=False, **road_options):
     """Eigenvalue analysis of the coupled system, with the options of :func:`~galerkin.simulate`.
 
     Every contact state the run can reach is analysed (all four, or
     ``(1, 1)`` with ``separation=False``). ``road`` is a registered name or a
     :class:`~galerkin.road_models.RoadModel`; ``road_options`` are the road
     model's (``modes``, ``basis``; ``elements``), with the same defaults as
-    in :func:`~galerkin.simulate`.
+    in :func:`~galerkin.simulate`. ``progress`` shows the estimate and the
+    time taken on stderr when the analysis is estimated longer than a few
+    seconds; ``allow_long`` runs an analysis estimated longer than
+    :data:`galerkin.cost.LONG_RUN_S`.
 
     Returns
     -------
     StabilityReport
+
+    Raises
+    ------
+    ParameterError
+        Bad input; also where the eigenvalues could not resolve the growth
+        tolerance (:func:`~galerkin.validation.check_guard_precision`, as in
+        :func:`~galerkin.simulate`), ``method="structured"`` where the
+        structured method does not apply (use ``"auto"``, which falls back to
+        ``"dense"``), and :class:`~galerkin.cost.LongRunError`.
 
     Examples
     --------
@@ -116,11 +138,36 @@ def stability(scenario=None, *, road="galerkin", separation=True, tyre_reading="
     scenario = paper_scenario() if scenario is None else scenario
     if not isinstance(scenario, Scenario):
         raise ParameterError("scenario", scenario, "a galerkin.scenario.Scenario")
-    if not isinstance(separation, bool):
-        raise ParameterError("separation", separation, "True or False")
+    separation = flag("separation", separation)
+    shapes = flag("shapes", shapes)
+    progress = flag("progress", progress)
+    allow_long = flag("allow_long", allow_long)
+    if method not in METHODS:
+        raise ParameterError("method", method, "one of " + ", ".join(METHODS))
     road_model = build_road(scenario, road, **road_options)
     system = CoupledSystem(scenario, road_model, separation=separation, tyre_reading=tyre_reading)
-    return analyse_stability(system, method=method, shapes=shapes, tolerance=tolerance)
+    estimate = analysis_estimate(system, method, shapes)
+    size_name, size = next(((name, road_model.description[name]) for name in ("modes", "elements")
+                            if name in road_model.description), (None, None))
+    check_run_cost(estimate, scenario, size_name, size, allow_long=allow_long)
+    check_guard_precision(system)
+    phases = RunPhases(estimate.phases, shown(estimate.total, progress))
+    with phases.phase("stability", f"stability analysis of {road_model.name}: "
+                                   f"{len(system.states)} contact state(s), "
+                                   f"{2 * system.size} eigenvalues each"):
+        return analyse_stability(system, method=method, shapes=shapes, tolerance=tolerance)
+
+
+def analysis_estimate(system, method="auto", shapes=True):
+    """The :class:`~galerkin.cost.CostEstimate` of :func:`analyse_stability` (one phase,
+    ``"stability"``; the dense method taken as the structured one's cost where
+    it is chosen only as a fallback)."""
+    size, states = system.road.size, len(system.states)
+    seconds = stability_seconds(size, states, is_diagonal(system.road), dense=method == "dense")
+    if shapes:
+        seconds += states * shape_seconds(system)
+    return CostEstimate(phases={"stability": seconds},
+                        sizes={"road_coordinates": size, "states": states, "method": method})
 
 
 __all__ = ["GROWTH_TOLERANCE", "analyse_stability", "stability"]

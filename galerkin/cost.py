@@ -1,0 +1,316 @@
+"""What a run will cost, before it starts: :func:`estimate_run` and the long-run guard.
+
+The estimate is a sum over the run's phases of power laws in its sizes, with
+constants measured on the development machine (2 cores, one BLAS thread, as
+:func:`galerkin.simulate` runs): ``n`` the road's coordinates, ``d = 4 + n``
+the coupled system's, ``f = 2 d`` the first-order size, ``S`` the contact
+states the run can reach (4 with separation, else 1), ``K`` the output steps
+``duration / time_step``.
+
+``"stability"``
+    the eigenvalue guard (:mod:`galerkin.stability`), every state: dense QR,
+    ``f^3`` per state, while ``f <= 200``; else the structured method,
+    ``n^2`` per state, after the road's own modes - free for the diagonal
+    sine bases, a dense symmetric eigen-decomposition ``n^3`` for others.
+``"static"``
+    the static state: a dense solve, ``d^3`` (sparse roads: ``n``).
+``"integrator"``
+    the integrator's set-up: for ``event`` the largest rate (the guard's
+    eigenvalues of two states) and, propagating in the eigenbasis (large sine
+    bases), the modal form of state (1, 1), ``n^2``.
+``"integration"``
+    the propagators of the states entered (assumed: every reachable state;
+    ``event``: a modal form, ``n^2``, or the ``expm`` of the augmented
+    matrix, ``(f + 7)^3``, per state), then per output step ``a + b n^p`` for
+    ``event`` (``p = 1`` in the eigenbasis, ``p = 2`` with ``expm``, ``f + 7``
+    for ``n``), per internal step ``a + b n`` for ``event-implicit`` and per
+    step ``a + b d^2`` for ``paper`` (``a + b n`` on a sparse road).
+
+Measured against the estimate (``benchmarks/cost_calibration.py --large``,
+which fits the constants of :data:`CONSTANTS` and writes
+``benchmarks/results/cost_calibration.json``; 40 runs, the sine bases up to
+N = 5000, the FE road up to 4096 elements): from 0.6 to 1.6 times the
+measured time for runs that enter three of the four contact states (the
+paper's example to 1.2 s) and for the FE road; up to 4.4 times for short
+runs that enter only one (N = 5000 for 0.01 s: 120 s estimated, 35 s
+measured), because every reachable state's propagator is counted. The
+machine's load moves the measurement by up to 1.5 times. The guard compares
+the estimate:
+
+* :data:`LONG_RUN_S` (10 minutes): a run estimated longer is refused with
+  :class:`LongRunError` unless ``allow_long=True`` (``--allow-long``);
+* :data:`galerkin.phases.SHOW_ESTIMATE_S`: from a few seconds, a run with
+  ``progress=True`` shows its estimate and its phases on stderr.
+
+>>> from galerkin import paper_scenario
+>>> from galerkin.road_models import build_road
+>>> from galerkin.system import CoupledSystem
+>>> system = CoupledSystem(paper_scenario(), build_road(paper_scenario(), "galerkin"))
+>>> estimate = estimate_run(system, "event")
+>>> estimate.total < 1.0                      # the paper's example: a fraction of a second
+True
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .augmented import as_dense
+from .errors import ParameterError
+
+LONG_RUN_S = 600.0
+"""Estimated wall time (s) beyond which a run needs ``allow_long=True``: ten
+minutes, the budget of the whole verification report; a run estimated longer
+than that is rarely what was meant (issue 11: ``--modes 5000`` at the
+default duration), and the estimate says what it would cost."""
+
+DENSE_EIGEN_LIMIT = 200
+"""First-order size up to which the guard uses dense QR
+(:data:`galerkin.stability.DENSE_LIMIT`)."""
+MODAL_LIMIT = 250
+"""First-order size above which ``event`` propagates a diagonal road in its
+eigenbasis (:data:`galerkin.integrators.event.MODAL_SIZE`)."""
+
+CONSTANTS = {
+    "stability_per_state": 2.7e-4,
+    "qr_per_f3": 6.6e-9,
+    "structured_per_n2": 8.2e-8,
+    "road_modes_per_n3": 2.7e-10,
+    "dense_solve_per_d3": 2.3e-11,
+    "sparse_solve_per_n": 1.2e-6,
+    "modal_form_per_n2": 6.5e-7,
+    "modal_state_per_n2": 1.2e-6,
+    "expm_per_m3": 1.4e-9,
+    "event_modal_step": (3.1e-8, 1.8e-8),
+    "event_expm_step": (2.0e-7, 1.1e-10),
+    "implicit_step": (3.6e-6, 3.7e-8),
+    "paper_step": (1.8e-5, 1.0e-9),
+}
+"""The calibrated constants, s: ``*_per_x``: per unit of the power law named;
+``*_step``: ``(a, b)`` of ``a + b n^p`` per step (see the module docstring).
+Fitted by ``benchmarks/cost_calibration.py --large`` on the development
+machine (its output: ``benchmarks/results/cost_calibration.json``); rerun it
+and copy them when an integrator's speed changes."""
+
+PHASES = ("stability", "static", "integrator", "integration")
+"""Phases of a run, in order; the keys of :attr:`CostEstimate.phases`."""
+
+
+class LongRunError(ParameterError):
+    """A run whose estimated wall time exceeds :data:`LONG_RUN_S`, refused.
+
+    A :class:`~galerkin.errors.ParameterError` (the CLI exits 2): it names the
+    input that makes the run long - the road model's size or
+    ``run.duration`` - with the estimate and the opt-in, ``allow_long=True``
+    (``--allow-long``).
+
+    Attributes
+    ----------
+    estimate : CostEstimate
+    """
+
+    def __init__(self, name, value, estimate, allowed):
+        self.estimate = estimate
+        super().__init__(name, value, allowed)
+
+
+@dataclass(frozen=True)
+class CostEstimate:
+    """Estimated wall time of one run, s, by phase (:data:`PHASES`).
+
+    Attributes
+    ----------
+    phases : dict
+        ``{phase: seconds}``.
+    sizes : dict
+        What the estimate was made from (road coordinates, states, output
+        steps, ...).
+    stepping_s : float
+        The part of the integration that grows with ``run.duration`` (the
+        steps; not the propagators formed once per state).
+    """
+
+    phases: dict = field(default_factory=dict)
+    sizes: dict = field(default_factory=dict)
+    stepping_s: float = 0.0
+
+    @property
+    def total(self):
+        """The whole run, s."""
+        return float(sum(self.phases.values()))
+
+    @property
+    def setup(self):
+        """Everything before the integration, s."""
+        return float(sum(v for k, v in self.phases.items() if k != "integration"))
+
+    def text(self):
+        """``estimated 45 s (stability check 13 s, ...)`` for messages."""
+        from .phases import format_seconds
+
+        parts = ", ".join(f"{PHASE_LABELS[k]} {format_seconds(v)}"
+                          for k, v in self.phases.items() if v >= 0.05 * self.total)
+        return f"estimated {format_seconds(self.total)} on this machine ({parts})"
+
+    def record(self, allowed_long=False):
+        """The JSON-ready record kept in the result's settings."""
+        return {"estimated_s": _round(self.total),
+                "phases_s": {k: _round(v) for k, v in self.phases.items()},
+                "stepping_s": _round(self.stepping_s),
+                "limit_s": LONG_RUN_S, "allowed_long": bool(allowed_long),
+                "sizes": dict(self.sizes)}
+
+
+PHASE_LABELS = {"stability": "stability check", "static": "static state",
+                "integrator": "integrator set-up", "integration": "integration"}
+"""How each phase is named in messages."""
+
+
+def _round(seconds):
+    return float(f"{seconds:.3g}")
+
+
+def is_diagonal(road):
+    """True for a road whose mass and stiffness are diagonal (the sine bases)."""
+    if road.size == 0 or road.is_sparse:
+        return False
+    return all(np.count_nonzero(x - np.diag(np.diag(x))) == 0
+               for x in (as_dense(road.mass), as_dense(road.stiffness)))
+
+
+def stability_seconds(size, states, diagonal, dense=False, constants=CONSTANTS):
+    """Estimated seconds of the eigenvalue analysis of ``states`` contact states
+    (``dense``: QR at every size, ``method="dense"``)."""
+    first = 2 * (4 + size)
+    overhead = states * constants["stability_per_state"]
+    if size == 0 or first <= DENSE_EIGEN_LIMIT or dense:
+        return overhead + states * constants["qr_per_f3"] * first**3
+    modes = 0.0 if diagonal else constants["road_modes_per_n3"] * size**3
+    return overhead + modes + states * constants["structured_per_n2"] * size**2
+
+
+def shape_seconds(system, constants=CONSTANTS):
+    """Estimated seconds of one worst-mode shape (:func:`galerkin.stability.mode_shape`:
+    a complex LU of the ``d x d`` quadratic pencil, four times a real one)."""
+    n = system.road.size
+    if n == 0:
+        return 0.0
+    if system.road.is_sparse:
+        return 4.0 * constants["sparse_solve_per_n"] * n
+    return 4.0 * constants["dense_solve_per_d3"] * (4 + n) ** 3
+
+
+def estimate_run(system, integrator, substeps=None, propagation="auto",
+                 check_stability=True, constants=CONSTANTS):
+    """Estimated wall time of a run of ``system`` by ``integrator``.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+    integrator : str
+        The integrator that will run (``"event"`` on a sparse road becomes
+        ``"event-implicit"``, as in :func:`galerkin.simulate`).
+    substeps : int, optional
+        ``event-implicit``: the user's substeps; if not given, those the
+        resolution guard will choose (:func:`galerkin.resolution.resolution_decision`).
+    propagation : {"auto", "expm", "modal"}
+        The ``event`` integrator's option.
+    check_stability : bool
+
+    Returns
+    -------
+    CostEstimate
+    """
+    n = int(system.size - 4)
+    d, first = 4 + n, 2 * (4 + n)
+    states = len(system.states)
+    run = system.scenario.run
+    steps = max(run.sample_count - 1, 1)
+    sparse = bool(system.road.is_sparse)
+    diagonal = is_diagonal(system.road)
+    c = constants
+    phases = dict.fromkeys(PHASES, 0.0)
+    if check_stability:
+        phases["stability"] = stability_seconds(n, states, diagonal, constants=c)
+    phases["static"] = c["sparse_solve_per_n"] * n if sparse else c["dense_solve_per_d3"] * d**3
+    if integrator == "event" and sparse:
+        integrator = "event-implicit"
+    sizes = {"road_coordinates": n, "states": states, "output_steps": steps,
+             "integrator": integrator}
+    if integrator == "event":
+        modal = diagonal and (propagation == "modal"
+                              or (propagation == "auto" and first > MODAL_LIMIT))
+        sizes["propagation"] = "modal" if modal else "expm"
+        # the largest rate: the structured eigenvalues of two states (dense QR when small)
+        rate = stability_seconds(n, min(states, 2), diagonal, constants=c)
+        if modal:  # set-up: the modal form of (1, 1); the others when entered
+            phases["integrator"] = rate + c["modal_form_per_n2"] * n**2
+            a, b = c["event_modal_step"]
+            stepping = steps * (a + b * n)
+            phases["integration"] = (states - 1) * c["modal_state_per_n2"] * n**2 + stepping
+        else:  # each state's expm is formed when the state is entered
+            phases["integrator"] = rate
+            a, b = c["event_expm_step"]
+            stepping = steps * (a + b * (first + 7)**2)
+            phases["integration"] = states * c["expm_per_m3"] * (first + 7)**3 + stepping
+    elif integrator == "event-implicit":
+        if substeps is None:
+            from .resolution import resolution_decision
+
+            substeps = resolution_decision(system, integrator)["substeps"]
+        internal = steps * substeps
+        sizes["internal_steps"] = internal
+        a, b = c["implicit_step"]
+        stepping = phases["integration"] = internal * (a + b * n)
+    else:
+        a, b = c["paper_step"]
+        stepping = phases["integration"] = steps * (a + b * (n if sparse else d**2))
+    return CostEstimate(phases={k: float(v) for k, v in phases.items()}, sizes=sizes,
+                        stepping_s=float(stepping))
+
+
+def check_run_cost(estimate, scenario, size_name, size, allow_long=False):
+    """Raise :class:`LongRunError` if ``estimate`` exceeds :data:`LONG_RUN_S` (unless allowed).
+
+    The error blames ``run.duration`` when the steps (the part that grows with
+    it, :attr:`CostEstimate.stepping_s`) are most of the estimate, else the
+    road model's size option ``size_name`` (``"modes"``, ``"elements"``;
+    value ``size``), or ``road`` (its coordinate count) if it has none.
+    """
+    if estimate.total <= LONG_RUN_S or allow_long:
+        return
+    stepping = estimate.stepping_s
+    fixed = estimate.total - stepping
+    opt_in = "or allow_long=True (--allow-long) to run it anyway"
+    if size_name is None and stepping < fixed:
+        size_name, size = "road", estimate.sizes.get("road_coordinates")
+    if stepping >= fixed:
+        duration = scenario.run.duration
+        # what is formed once stays; the steps scale with the duration
+        room = max(LONG_RUN_S - fixed, 0.0)
+        shorter = duration * room / stepping
+        raise LongRunError(
+            "run.duration", duration, estimate,
+            f"a run that fits in {LONG_RUN_S / 60:g} minutes: this one is "
+            f"{estimate.text()}; a duration of at most {_floor(shorter):g} s fits, "
+            + opt_in)
+    raise LongRunError(
+        size_name, size, estimate,
+        f"a run that fits in {LONG_RUN_S / 60:g} minutes: this one is {estimate.text()}, "
+        f"most of it independent of the duration; make {size_name} smaller, " + opt_in)
+
+
+def _floor(value):
+    """``value`` rounded down to two significant digits."""
+    if value <= 0:
+        return 0.0
+    scale = 10.0 ** (math.floor(math.log10(value)) - 1)
+    return math.floor(value / scale) * scale
+
+
+__all__ = ["LONG_RUN_S", "CONSTANTS", "PHASES", "PHASE_LABELS", "CostEstimate",
+           "LongRunError", "estimate_run", "stability_seconds", "shape_seconds", "is_diagonal",
+           "check_run_cost"]
