@@ -31,8 +31,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import numpy as np  # noqa: E402
 
-from galerkin import paper_scenario, simulate  # noqa: E402
-from galerkin.cost import CONSTANTS, PHASES, estimate_run  # noqa: E402
+from galerkin import paper_scenario, simulate, stability  # noqa: E402
+from galerkin.cost import CONSTANTS, PHASES, estimate_run, stability_seconds  # noqa: E402
 from galerkin.output import write_json  # noqa: E402
 from galerkin.phases import recording  # noqa: E402
 from galerkin.road_models import build_road  # noqa: E402
@@ -40,6 +40,9 @@ from galerkin.system import CoupledSystem  # noqa: E402
 
 SIGNIFICANT_S = 0.3
 """Shortest measured phase (s) a single-term power law is fitted to."""
+
+DENSE_ANALYSIS = "fem, stability(method='dense')"
+"""Label of the points that time the dense eigen-analysis of one contact state."""
 
 DURATIONS = (0.6, 1.2)
 """Simulated seconds: the paper's example enters one contact state by 0.6 s
@@ -67,6 +70,8 @@ def plan(large=False):
                      {"elements": elements, "tyre_reading": "patch-mean"}, (0.6,)))
     for integrator in ("event", "event-implicit", "paper"):
         runs.append((f"rigid, {integrator}", "rigid", {"integrator": integrator}, (0.6,)))
+    for elements in (256, 512):  # dense QR at large sizes: stability(method="dense")
+        runs.append((DENSE_ANALYSIS, "fem", {"elements": elements}, (0.6,)))
     if large:
         for modes in (3200, 5000):
             runs.append(("galerkin full, event", "galerkin",
@@ -86,6 +91,11 @@ def measure(runs, progress=print):
     for label, road, options, durations in runs:
         for duration in durations:
             scenario = paper_scenario().replace(duration=duration)
+            if label == DENSE_ANALYSIS:
+                points.append(_dense_analysis_point(scenario, road, options))
+                progress(f"  {label:34s} {_size_text(options):12s}: stability "
+                         f"{points[-1]['measured_s']['stability']:8.3f}")
+                continue
             with recording() as recorded, warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 result = simulate(scenario, road=road, **options)
@@ -101,6 +111,17 @@ def measure(runs, progress=print):
             progress(f"  {label:34s} {_size_text(options):12s} {duration:5.2f} s: "
                      + ", ".join(f"{k} {v:8.3f}" for k, v in measured.items()))
     return points
+
+
+def _dense_analysis_point(scenario, road, options):
+    """One contact state's dense QR (``stability(separation=False, method="dense")``)."""
+    with recording() as recorded:
+        report = stability(scenario, road=road, separation=False, method="dense", shapes=False,
+                           **options)
+    size = report.states[0].eigenvalue_count // 2 - 4
+    return {"label": DENSE_ANALYSIS, "road": road, "options": dict(options), "duration_s": None,
+            "sizes": {"road_coordinates": size, "states": 1}, "measured_s": recorded[0],
+            "measured_total_s": sum(recorded[0].values())}
 
 
 def _states_entered(result):
@@ -154,10 +175,9 @@ def fit(points):
 
     galerkin = chosen("galerkin full, event", "galerkin full, event, expm",
                       "galerkin full, event-implicit", "galerkin odd, paper")
-    small = [p for p in galerkin if first(p) <= 200]
-    constants["qr_per_f3"] = float(np.median([p["measured_s"]["stability"]
-                                              / (p["sizes"]["states"] * first(p) ** 3)
-                                              for p in small]))
+    constants["qr_per_f3"] = _power_fit(chosen(DENSE_ANALYSIS),
+                                        lambda p: p["measured_s"]["stability"],
+                                        lambda p: first(p) ** 3)
     large = [p for p in galerkin if first(p) > 200]
     constants["structured_per_n2"] = _power_fit(
         large, lambda p: p["measured_s"]["stability"], lambda p: p["sizes"]["states"] * n(p) ** 2)
@@ -206,6 +226,15 @@ def compare(points, constants, progress=print):
     """Estimate (with ``constants``) against measurement for every point: ratios."""
     ratios = []
     for p in points:
+        if p["label"] == DENSE_ANALYSIS:
+            estimate = stability_seconds(p["sizes"]["road_coordinates"], 1, False, dense=True,
+                                         constants=constants)
+            ratios.append(estimate / p["measured_total_s"])
+            p["estimated_total_s"] = estimate
+            progress(f"  {p['label']:34s} {_size_text(p['options']):12s}        : measured "
+                     f"{p['measured_total_s']:8.3f} s, estimated {estimate:8.3f} s "
+                     f"(x{ratios[-1]:.2f})")
+            continue
         scenario = paper_scenario().replace(duration=p["duration_s"])
         options = dict(p["options"])
         integrator = options.pop("integrator", "event")
