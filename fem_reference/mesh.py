@@ -62,7 +62,11 @@ MAX_ELEMENTS = 4096
 """Largest element count accepted. On the paper's beam round-off overtakes
 the discretisation error near 1000 elements (static error floor about
 2e-12 m, 3e-9 relative); beyond it the error grows roughly like the cube of
-the element count (5e-10 m at 4096), see ``tests/test_fem_roundoff.py``."""
+the element count (5e-10 m at 4096), see ``tests/test_fem_roundoff.py``. A
+limit of round-off, not of time: at 4096 elements the stability guard (the
+road's modes, 8192 x 8192) takes about 3 minutes and a 5 s run about 4; the
+cost guard (:mod:`galerkin.cost`) refuses runs estimated longer than ten
+minutes unless allowed."""
 
 MERGE_TOLERANCE = 1e-9
 """Mandatory points closer than this fraction of ``L`` are merged."""

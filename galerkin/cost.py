@@ -28,14 +28,15 @@ states the run can reach (4 with separation, else 1), ``K`` the output steps
 
 Measured against the estimate (``benchmarks/cost_calibration.py --large``,
 which fits the constants of :data:`CONSTANTS` and writes
-``benchmarks/results/cost_calibration.json``; 40 runs, the sine bases up to
-N = 5000, the FE road up to 4096 elements): from 0.6 to 1.6 times the
-measured time for runs that enter three of the four contact states (the
-paper's example to 1.2 s) and for the FE road; up to 4.4 times for short
-runs that enter only one (N = 5000 for 0.01 s: 120 s estimated, 35 s
-measured), because every reachable state's propagator is counted. The
-machine's load moves the measurement by up to 1.5 times. The guard compares
-the estimate:
+``benchmarks/results/cost_calibration.json``; 42 runs, the sine bases up to
+N = 5000, the FE road up to 4096 elements), for runs from 0.3 s up: 0.8 to
+1.6 times the measured time for runs that enter three of the four contact
+states (the paper's example to 1.2 s), the FE road, the fixed-step
+integrators and the dense analysis; up to 4.5 times for ``event`` runs that
+enter only one state (N = 5000 for 0.01 s: 111 s estimated, 35 s measured),
+because every reachable state's propagators are counted. (Runs under 0.3 s:
+within a factor of 4 either way; it does not matter.) The machine's load
+moves the measurement by up to 1.5 times. The guard compares the estimate:
 
 * :data:`LONG_RUN_S` (10 minutes): a run estimated longer is refused with
   :class:`LongRunError` unless ``allow_long=True`` (``--allow-long``);
@@ -75,19 +76,19 @@ MODAL_LIMIT = 250
 eigenbasis (:data:`galerkin.integrators.event.MODAL_SIZE`)."""
 
 CONSTANTS = {
-    "stability_per_state": 2.7e-4,
-    "qr_per_f3": 6.6e-9,
-    "structured_per_n2": 8.2e-8,
-    "road_modes_per_n3": 2.7e-10,
-    "dense_solve_per_d3": 2.3e-11,
-    "sparse_solve_per_n": 1.2e-6,
-    "modal_form_per_n2": 6.5e-7,
-    "modal_state_per_n2": 1.2e-6,
+    "stability_per_state": 2.6e-4,
+    "qr_per_f3": 3.6e-10,
+    "structured_per_n2": 9.1e-8,
+    "road_modes_per_n3": 2.8e-10,
+    "dense_solve_per_d3": 2.2e-11,
+    "sparse_solve_per_n": 1.0e-6,
+    "modal_form_per_n2": 6.2e-7,
+    "modal_state_per_n2": 1.1e-6,
     "expm_per_m3": 1.4e-9,
-    "event_modal_step": (3.1e-8, 1.8e-8),
-    "event_expm_step": (2.0e-7, 1.1e-10),
-    "implicit_step": (3.6e-6, 3.7e-8),
-    "paper_step": (1.8e-5, 1.0e-9),
+    "event_modal_step": (0.0, 3.1e-8),
+    "event_expm_step": (1.9e-7, 1.1e-10),
+    "implicit_step": (3.9e-6, 3.9e-8),
+    "paper_step": (1.9e-5, 1.2e-9),
 }
 """The calibrated constants, s: ``*_per_x``: per unit of the power law named;
 ``*_step``: ``(a, b)`` of ``a + b n^p`` per step (see the module docstring).

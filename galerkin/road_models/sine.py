@@ -49,7 +49,13 @@ from .road_model import RoadModel
 BASES = ("odd", "full")
 """Sine bases: the paper's odd modes, or the complete set."""
 
-MAX_MODES = 5000  # the matrices are stored dense (200 MB each at 5000)
+MAX_MODES = 5000
+"""Largest ``modes`` accepted: a limit of memory. The matrices are stored dense
+(200 MB each at 5000) and the event integrator's propagators grow from them
+(12 GB at the peak of a 5 s run of the complete basis at N = 5000, 3.5 minutes on
+the development machine). Time is the cost guard's business
+(:mod:`galerkin.cost`): a run estimated longer than ten minutes needs
+``allow_long=True`` (docs/architecture.md §6)."""
 
 
 def mode_numbers(modes, basis):
