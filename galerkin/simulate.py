@@ -18,6 +18,7 @@ estimate and each phase on stderr (:mod:`galerkin.phases`).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import inspect
 import os
 import warnings
@@ -63,10 +64,13 @@ def split_options(road, options):
     return road_options, {k: v for k, v in options.items() if k not in accepted}
 
 
+@functools.lru_cache(maxsize=None)
 def integrator_option_names(integrator):
-    """Names of the options the integrator class ``integrator`` accepts."""
+    """Names of the options the integrator class ``integrator`` accepts (a tuple; kept per
+    class: reading a signature took a tenth of a millisecond, every run)."""
     parameters = list(inspect.signature(integrator.__init__).parameters)
-    return [name for name in parameters if name not in ("self", "system", "initial", "progress")]
+    return tuple(name for name in parameters
+                 if name not in ("self", "system", "initial", "progress"))
 
 
 def simulate(scenario=None, *, road="galerkin", integrator="event", separation=True,
@@ -179,93 +183,98 @@ def simulate(scenario=None, *, road="galerkin", integrator="event", separation=T
     for name in SCALAR_OPTIONS & set(options):
         if isinstance(options[name], (np.ndarray, list, tuple, dict, set)):
             raise ParameterError(name, options[name], "a single value, not a collection")
-    road_options, integrator_options = split_options(road, options)
-    road_model = build_road(scenario, road, **road_options)
-    road_model = dataclasses.replace(
-        road_model, description=dict(road_model.description, tyre_reading=tyre_reading))
-    system = CoupledSystem(scenario, road_model, separation=separation,
-                           tyre_reading=tyre_reading)
-    chosen = "event-implicit" if integrator == "event" and system.sparse else integrator
-    allowed = integrator_option_names(METHODS[chosen])
-    for name in sorted(integrator_options):
-        if name not in allowed:
-            raise ParameterError(
-                name, integrator_options[name],
-                f"an option of the {chosen!r} integrator ({', '.join(allowed) or 'none'})"
-                + (f" or of road model {road!r} ({', '.join(sorted(road_option_names(road)))})"
-                   if isinstance(road, str) else ""))
-    estimate = _estimate(system, chosen, integrator_options, check_stability)
-    check_run_cost(estimate, scenario, *size_option(road_model), allow_long=allow_long)
-    phases = RunPhases(estimate.phases, shown(estimate.total, progress))
-    if phases.show:
-        phases.announce(f"this run ({road_model.name}, {chosen}, {scenario.run.duration:g} s) "
-                        f"is {estimate.text()}")
-    check = {"checked": False}
-    if check_stability:
-        with phases.phase("stability", f"stability check of {len(system.states)} contact "
-                                       f"state(s), {2 * system.size} eigenvalues each"):
-            check_guard_precision(system)
-            report = check_discretisation(system, allow_unstable=allow_unstable)
-        worst = report.worst
-        check = {"checked": True, "stable": report.stable,
-                 "max_real_part_1_s": worst.max_real_part, "worst_state": list(worst.state),
-                 "worst_frequency_rad_s": worst.frequency,
-                 "states": [list(entry.state) for entry in report.states],
-                 "allowed_unstable": bool(allow_unstable and not report.stable)}
-        check_finite_arrays(scenario, {"largest real part of the eigenvalues":
-                                       [worst.max_real_part, worst.frequency]})
-    with phases.phase("static", "static state"):
-        initial = static_state(system)
-    check_finite_arrays(scenario, {"static state": initial.coordinates,
-                                   "static tyre forces": initial.tyre_forces})
-    summary_only = check_record(record) == "summary"
-    if not summary_only:
-        check_history_memory(system, full_history)
-    with phases.phase("integrator", f"{chosen} integrator set-up"):
-        if chosen == "event-implicit" and "substeps" not in integrator_options:
-            decision = resolution_decision(system, chosen)
-            integrator_options["substeps"] = decision["substeps"]
-            stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
-        else:
-            stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
-            decision = resolution_decision(system, chosen, getattr(stepper, "substeps", None)
-                                           if chosen == "event-implicit" else None)
-    decision = _apply_resolution(decision, chosen, scenario, allow_unresolved)
-    recorder = SummaryRecorder(system) if summary_only and getattr(
-        stepper, "records_summary", False) else Recorder(system, full_history=full_history)
-    # The integrators work with many small products; multithreaded BLAS only
-    # adds overhead there (and slows them badly on a loaded machine).
-    with single_threaded_blas(), phases.phase("integration", "integration"):
-        switches = stepper.run(recorder)
-    end_time = float((scenario.run.sample_count - 1) * scenario.run.time_step)
-    intervals = separation_intervals(switches, (1, 1), end_time)
-    updated = after_run(decision, chosen, intervals)
-    if updated["decision"] != decision["decision"]:
-        warnings.warn(f"resolution guard: {updated['reason']}", UnresolvedTimeStepWarning,
-                      stacklevel=2)
-    settings = dict(stepper.settings(), requested=integrator, stability_check=check,
-                    resolution=updated, cost_estimate=estimate.record(allow_long))
-    if isinstance(recorder, SummaryRecorder):
-        check_finite_arrays(scenario, {"switch instants": [s.time for s in switches]})
-        return recorder.summary(scenario, road_model, settings, initial, switches)
-    check_finite_arrays(
-        scenario, {"coordinates": recorder.coordinates, "velocities": recorder.velocities,
-                   "accelerations": recorder.accelerations,
-                   "verifying values": recorder.verifying,
-                   "road deflection": recorder.road_deflection,
-                   "tyre deflection": recorder.tyre_deflection,
-                   "switch instants": [switch.time for switch in switches]},
-        times=recorder.times)
-    result = SimulationResult(
-        scenario=scenario, road=road_model, separation=system.separation,
-        integrator=settings, static=initial, times=recorder.times,
-        coordinates=recorder.coordinates, velocities=recorder.velocities,
-        accelerations=recorder.accelerations, verifying_values=recorder.verifying,
-        contact_states=recorder.state, road_deflection=recorder.road_deflection,
-        tyre_deflection=recorder.tyre_deflection, switches=switches,
-        separation_intervals=intervals,
-    )
-    return SimulationSummary.from_result(result) if summary_only else result
+    # one BLAS thread throughout: the set-up and the integrators work with many
+    # small products, where more threads only add overhead (and stall badly on a
+    # loaded machine), and the numbers do not depend on the machine's thread count
+    with single_threaded_blas():
+        road_options, integrator_options = split_options(road, options)
+        road_model = build_road(scenario, road, **road_options)
+        road_model = dataclasses.replace(
+            road_model, description=dict(road_model.description, tyre_reading=tyre_reading))
+        system = CoupledSystem(scenario, road_model, separation=separation,
+                               tyre_reading=tyre_reading)
+        chosen = "event-implicit" if integrator == "event" and system.sparse else integrator
+        allowed = integrator_option_names(METHODS[chosen])
+        for name in sorted(integrator_options):
+            if name not in allowed:
+                raise ParameterError(
+                    name, integrator_options[name],
+                    f"an option of the {chosen!r} integrator ({', '.join(allowed) or 'none'})"
+                    + (f" or of road model {road!r} ({', '.join(sorted(road_option_names(road)))})"
+                       if isinstance(road, str) else ""))
+        estimate = _estimate(system, chosen, integrator_options, check_stability)
+        check_run_cost(estimate, scenario, *size_option(road_model), allow_long=allow_long)
+        phases = RunPhases(estimate.phases, shown(estimate.total, progress))
+        if phases.show:
+            phases.announce(f"this run ({road_model.name}, {chosen}, {scenario.run.duration:g} s) "
+                            f"is {estimate.text()}")
+        check = {"checked": False}
+        if check_stability:
+            with phases.phase("stability", f"stability check of {len(system.states)} contact "
+                                           f"state(s), {2 * system.size} eigenvalues each"):
+                check_guard_precision(system)
+                report = check_discretisation(system, allow_unstable=allow_unstable)
+            worst = report.worst
+            check = {"checked": True, "stable": report.stable,
+                     "max_real_part_1_s": worst.max_real_part, "worst_state": list(worst.state),
+                     "worst_frequency_rad_s": worst.frequency,
+                     "states": [list(entry.state) for entry in report.states],
+                     "allowed_unstable": bool(allow_unstable and not report.stable)}
+            check_finite_arrays(scenario, {"largest real part of the eigenvalues":
+                                           [worst.max_real_part, worst.frequency]})
+        with phases.phase("static", "static state"):
+            initial = static_state(system)
+        check_finite_arrays(scenario, {"static state": initial.coordinates,
+                                       "static tyre forces": initial.tyre_forces})
+        summary_only = check_record(record) == "summary"
+        if not summary_only:
+            check_history_memory(system, full_history)
+        with phases.phase("integrator", f"{chosen} integrator set-up"):
+            if chosen == "event-implicit" and "substeps" not in integrator_options:
+                decision = resolution_decision(system, chosen)
+                integrator_options["substeps"] = decision["substeps"]
+                stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
+            else:
+                stepper = METHODS[chosen](system, initial, progress=progress, **integrator_options)
+                decision = resolution_decision(system, chosen, getattr(stepper, "substeps", None)
+                                               if chosen == "event-implicit" else None)
+        decision = _apply_resolution(decision, chosen, scenario, allow_unresolved)
+        recorder = SummaryRecorder(system) if summary_only and getattr(
+            stepper, "records_summary", False) else Recorder(system, full_history=full_history)
+        with phases.phase("integration", "integration"):
+            switches = stepper.run(recorder)
+        end_time = float((scenario.run.sample_count - 1) * scenario.run.time_step)
+        intervals = separation_intervals(switches, (1, 1), end_time)
+        updated = after_run(decision, chosen, intervals)
+        if updated["decision"] != decision["decision"]:
+            warnings.warn(f"resolution guard: {updated['reason']}", UnresolvedTimeStepWarning,
+                          stacklevel=2)
+        settings = dict(stepper.settings(), requested=integrator, stability_check=check,
+                        resolution=updated, cost_estimate=estimate.record(allow_long))
+        if isinstance(recorder, SummaryRecorder):
+            check_finite_arrays(scenario, {"switch instants": [s.time for s in switches]})
+            return recorder.summary(scenario, road_model, settings, initial, switches)
+        histories = {"coordinates": recorder.coordinates, "velocities": recorder.velocities,
+                     "accelerations": recorder.accelerations,
+                     "verifying values": recorder.verifying,
+                     "road deflection": recorder.road_deflection,
+                     "tyre deflection": recorder.tyre_deflection}
+        # the histories are views of one table: one test of it (0.6 ms for the paper's
+        # example) instead of one per strided view (3 ms); the views only to name the culprit
+        check_finite_arrays(
+            scenario, ({} if np.isfinite(recorder.table).all() else histories)
+            | {"switch instants": [switch.time for switch in switches]},
+            times=recorder.times)
+        result = SimulationResult(
+            scenario=scenario, road=road_model, separation=system.separation,
+            integrator=settings, static=initial, times=recorder.times,
+            coordinates=recorder.coordinates, velocities=recorder.velocities,
+            accelerations=recorder.accelerations, verifying_values=recorder.verifying,
+            contact_states=recorder.state, road_deflection=recorder.road_deflection,
+            tyre_deflection=recorder.tyre_deflection, switches=switches,
+            separation_intervals=intervals,
+        )
+        return SimulationSummary.from_result(result) if summary_only else result
 
 
 def size_option(road_model):
