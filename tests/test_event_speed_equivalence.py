@@ -247,3 +247,15 @@ def test_unresolved_modes_are_bounded():
     unresolved = values[5:7]  # the unresolved modes' part of Qbar_j
     assert np.all(np.abs(unresolved).max(axis=1) <= bound)
     assert np.all(bound > 0.0)
+
+
+def test_modal_form_of_a_large_basis_divides_by_no_zero():
+    """At N = 1600 a road mode's own q_k(mu) rounds to zero; the form leaves it out
+    instead of dividing (it printed a divide-by-zero warning on the command line)."""
+    import warnings
+
+    system = system_of(1600, "full")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        form = modal_form(system, (1, 1), augmented_matrix(system, (1, 1)))
+    assert np.isfinite(form.values).all()

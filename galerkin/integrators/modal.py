@@ -141,8 +141,11 @@ class _Coupling:
         m3 = mu[:, None, None]
         vehicle_inverse = np.linalg.inv(m3 * m3 * mv + m3 * cv + kv)
         q = (self.road_mass * mu[:, None] + self.road_damping) * mu[:, None] + self.road_stiffness
-        road_inverse = 1.0 / q
-        road_inverse[np.arange(mu.size), modes] = 0.0
+        # the own mode's q_k(mu) is zero (or round-off): leave it out rather than divide
+        # (1 / 0 printed a divide-by-zero warning from about N = 1600 on)
+        others = np.ones(q.shape, dtype=bool)
+        others[np.arange(mu.size), modes] = False
+        road_inverse = np.divide(1.0, q, out=np.zeros_like(q), where=others)
         gv, hv, gr, hr = self.g[:, :4], self.h[:, :4], self.g[:, 4:], self.h[:, 4:]
         a = self.g.shape[0]
         pairs = (gr[:, None, :] * hr[None, :, :]).reshape(a * a, -1)   # g_ai h_bi
