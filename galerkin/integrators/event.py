@@ -416,27 +416,29 @@ class EventExact(Integrator):
         sign = self.tracker.sign
         last = ends.shape[1] - 1  # the first step whose end is negative, or the last step
         negative = False
-        least = [0.0, 0.0]  # least signed value at the points 1 .. last
+        # signed values f = sign Qbar, least over the points 1 .. K and over all points,
+        # and the largest |rate|: a few reductions over both wheels at once; the searches
+        # below only where they can find something
+        values = ends[VALUES]
+        ending_least = np.where(sign > 0, values[:, 1:].min(axis=1), -values[:, 1:].max(axis=1))
+        least = np.minimum(ending_least, sign * values[:, 0])
+        largest_rate = np.abs(ends[RATES]).max(axis=1)
         for j in range(2):
-            # signed values f = sign Qbar: compare the raw rows instead of forming f;
-            # one reduction first, the search only where some end is negative
-            least[j] = float(ends[j, 1:last + 1].min(initial=np.inf)) if sign[j] > 0 \
-                else -float(ends[j, 1:last + 1].max(initial=-np.inf))
-            if least[j] < 0.0:
+            # compare the raw rows instead of forming f
+            if ending_least[j] < 0.0:
                 ending = np.flatnonzero(ends[j, 1:last + 1] < 0.0 if sign[j] > 0
                                         else ends[j, 1:last + 1] > 0.0)
-                last, negative = int(ending[0]), True
+                if ending.size:
+                    last, negative = int(ending[0]), True
         # only steps before the first negative end can hold an earlier switch
         dips = []
         for j in range(2):
-            rate = ends[RATES.start + j, :last + 1]
             # no step can dip (the test below) if the least value is at least
             # (4/27) span (2 max |rate|), an upper bound of every step's right-hand side
-            # (least[j] may be over more points than 1 .. last: only smaller)
-            largest_rate = max(float(rate.max()), -float(rate.min()))
-            if min(least[j], float(sign[j] * ends[j, 0])) >= \
-                    (4.0 / 27.0) * span * (2.0 * largest_rate):
+            # (both taken over all points, not only 0 .. last: only more cautious)
+            if least[j] >= (4.0 / 27.0) * span * (2.0 * largest_rate[j]):
                 continue
+            rate = ends[RATES.start + j, :last + 1]
             falling, rising = (rate[:-1] < 0.0, rate[1:] > 0.0) if sign[j] > 0 \
                 else (rate[:-1] > 0.0, rate[1:] < 0.0)
             steps = np.flatnonzero(falling & rising)  # f falls at the start, rises at the end

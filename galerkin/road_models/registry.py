@@ -20,6 +20,7 @@ registered here by name only, so nothing in :mod:`galerkin` imports it.
 
 from __future__ import annotations
 
+import functools
 import importlib
 import inspect
 
@@ -79,7 +80,13 @@ def road_option_names(road):
     """Names of the options the road model ``road`` accepts (empty for an instance)."""
     if isinstance(road, RoadModel):
         return frozenset()
-    parameters = list(inspect.signature(road_builder(road)).parameters.values())[1:]
+    return _builder_options(road_builder(road))
+
+
+@functools.lru_cache(maxsize=64)
+def _builder_options(builder):
+    """The keyword options of ``builder`` (kept: a signature is read on every run)."""
+    parameters = list(inspect.signature(builder).parameters.values())[1:]
     return frozenset(p.name for p in parameters
                      if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY))
 
