@@ -3,10 +3,10 @@
 Measures, on this machine:
 
 * one summary-only run of the paper's example (``simulate(record="summary")``, odd basis,
-  N = 5, event integrator, 5 s) on one core, median and best of 50: *cold* (the set-up cache
-  of :mod:`galerkin.setup_cache` cleared before each run: a sweep over vehicle or road
-  parameters) and *warm* (a sweep over speed, profile or duration, whose runs share the
-  coupled system). Target (issue 15): at most 3 ms.
+  N = 5, event integrator, 5 s) on one core, median and best of 50 in rounds of five of
+  each: *cold* (the set-up cache of :mod:`galerkin.setup_cache` cleared before each run: a
+  sweep over vehicle or road parameters) and *warm* (a sweep over speed, profile or
+  duration, whose runs share the coupled system). Target (issue 15): at most 3 ms.
 * the runs per second of a sweep over the speed (2-4 m/s, random design) with 1 and 2 local
   worker processes, including the sweep's own work (design, journal, Parquet, progress).
   Target: at least 300 runs per second on 2 cores.
@@ -42,14 +42,16 @@ def summary_run_ms(repeats=50):
     scenario = paper_scenario()
     simulate(scenario, record="summary")  # imports and first-call costs
     times = {"cold": [], "warm": []}
+    block = 5  # rounds of five of each: the load hits both, and a warm run follows warm runs
     with single_threaded_blas():
-        for _ in range(repeats):
-            for kind in ("cold", "warm"):  # interleaved: the machine's load hits both
-                if kind == "cold":
-                    SETUP_CACHE.clear()
-                started = time.perf_counter()
-                simulate(scenario, record="summary")
-                times[kind].append(1e3 * (time.perf_counter() - started))
+        for _ in range(-(-repeats // block)):
+            for kind in ("cold", "warm"):
+                for _ in range(block):
+                    if kind == "cold":
+                        SETUP_CACHE.clear()
+                    started = time.perf_counter()
+                    simulate(scenario, record="summary")
+                    times[kind].append(1e3 * (time.perf_counter() - started))
     return {kind: {"median": statistics.median(values), "best": min(values)}
             for kind, values in times.items()}
 
@@ -87,7 +89,8 @@ def main(argv=None):
     parser.add_argument("--runs", type=int, default=3000,
                         help="runs of the throughput sweeps (enough for a steady rate)")
     parser.add_argument("--sobol", type=int, default=2048,
-                        help="Sobol base samples, a power of 2 (runs = 5 x this); 2048 gives 10240 runs")
+                        help="Sobol base samples, a power of 2 (runs = 5 x this; 2048 gives "
+                             "10240 runs)")
     parser.add_argument("--out", default=str(Path(__file__).parent / "results"))
     parser.add_argument("--readme", action="store_true",
                         help="print the README's sweep paragraph from the results in --out")
