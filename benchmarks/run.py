@@ -53,6 +53,7 @@ def paper_example(quick):
     data["targets"] = PAPER_EXAMPLE_TARGETS
     labels = {"event_full": "event, full output (this project)",
               "event_summary": "event, record='summary'",
+              "event_full_warm": "event, full output, set-up shared",
               "event_summary_warm": "event, record='summary', set-up shared",
               "solve_ivp_dop853": "solve_ivp DOP853 rtol 1e-10 + events",
               "paper_procedure": "paper procedure, dt = 1e-4 s",

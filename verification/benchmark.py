@@ -146,8 +146,9 @@ def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
     with BLAS on one thread: ``simulate(scenario)`` (full output),
     ``simulate(scenario, record="summary")`` (no histories), both from scratch
     (the set-up cache of :mod:`galerkin.setup_cache` cleared before each), the
-    summary run again with the set-up shared (``"event_summary_warm"``: a
-    sweep's run over speed or profile), ``solve_ivp``
+    same two with the set-up shared (``"event_full_warm"``,
+    ``"event_summary_warm"``: a run repeated, or a sweep's run over speed or
+    profile), ``solve_ivp``
     DOP853 at rtol 1e-10, atol 1e-12 with terminal events and restarts at the
     kinks, recording every output (:func:`~verification.references.solve_ivp_reference`),
     one write of the full output's bytes into fresh memory (:func:`write_once`)
@@ -193,7 +194,8 @@ def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
     contenders = {
         "event_full": lambda: cold(),
         "event_summary": lambda: cold(record="summary"),
-        # a sweep's run over speed or profile: the coupled system's set-up is shared
+        # a run again, or a sweep's run over speed or profile: the set-up is shared
+        "event_full_warm": lambda: simulate(scenario),
         "event_summary_warm": lambda: simulate(scenario, record="summary"),
         "solve_ivp_dop853": lambda: solve_ivp_reference(scenario, record_outputs=True),
     }
@@ -597,6 +599,8 @@ def readme_speed_text(example, cost):
         ("`event`, full output", median["event_full"], "-"),
         ('`event`, `record="summary"` (no histories)', median["event_summary"],
          summary_switches),
+        ("`event`, full output, set-up shared (a run repeated)", median["event_full_warm"],
+         "-"),
         ('`event`, `record="summary"`, set-up shared (a sweep over speed or profile)',
          median["event_summary_warm"], summary_switches),
         ("`solve_ivp` DOP853, rtol 1e-10, atol 1e-12, events, restarts at kinks, every output "
@@ -615,7 +619,9 @@ def readme_speed_text(example, cost):
         "(`python benchmarks/run.py`, `benchmarks/results/results.json`); this machine's "
         "times, 2 cores shared with other work, so they move from run to run. Targets of "
         f"issue 16: full output within {1e3 * targets['event_full_s']:g} ms "
-        f"({_verdict(median['event_full'] <= targets['event_full_s'])}), "
+        f"({_verdict(median['event_full'] <= targets['event_full_s'])} from scratch, "
+        f"{_verdict(median['event_full_warm'] <= targets['event_full_s'])} with the set-up "
+        "shared), "
         f"{targets['ratio_solve_ivp']:g}x `solve_ivp` "
         f"({_verdict(example['ratio_solve_ivp'] >= targets['ratio_solve_ivp'])}: "
         f"{example['ratio_solve_ivp']:.1f}x), switch instants within "
@@ -625,7 +631,9 @@ def readme_speed_text(example, cost):
         f"({_verdict(median['event_summary'] <= targets['event_summary_s'])} from scratch, "
         f"{_verdict(median['event_summary_warm'] <= targets['event_summary_s'])} with the "
         "set-up shared). Runs from scratch clear the set-up cache (`galerkin/setup_cache.py`) "
-        "first. "
+        "first; every run here follows the other contenders of its round, among them half a "
+        "second of `solve_ivp`, so it starts with cold processor caches (the sweep benchmark "
+        "below times summary runs back to back, as a sweep makes them). "
         f"What bounds the rest: the output histories ({megabytes:.1f} MB) take "
         f"{1e3 * example['output_cost_s']:.1f} of the {1e3 * median['event_full']:.1f} ms "
         "(full run minus summary run), "
@@ -672,5 +680,6 @@ def readme_sweep_text(results):
         f"system differs: set-up from scratch) takes {results['sobol_seconds']:.1f} s with its "
         f"analysis on two workers (target: 10^4 runs within "
         f"{targets['sobol_seconds_per_10k_runs']:g} s: "
-        f"{_verdict(results['sobol_seconds_per_10k_runs'] <= targets['sobol_seconds_per_10k_runs'])}).")
+        + _verdict(results["sobol_seconds_per_10k_runs"]
+                   <= targets["sobol_seconds_per_10k_runs"]) + ").")
     return textwrap.fill(paragraph, 100, break_on_hyphens=False, break_long_words=False)

@@ -98,8 +98,10 @@ def side_by_side_section(quick):
     megabytes = data["output_bytes"] / 1e6
     labels = {"event_full": "event integrator, full output (simulate)",
               "event_summary": "event integrator, record='summary' (no histories)",
-              "event_summary_warm": "the same, set-up shared (a sweep's run over speed or "
-                                    "profile, galerkin/setup_cache.py)",
+              "event_full_warm": "event integrator, full output, set-up shared (a run "
+                                 "repeated, galerkin/setup_cache.py)",
+              "event_summary_warm": "event integrator, record='summary', set-up shared (a "
+                                    "sweep's run over speed or profile)",
               "solve_ivp_dop853": "solve_ivp DOP853, rtol 1e-10, atol 1e-12, events, "
                                   "restarts at kinks, every output recorded",
               "output_write": f"one write of the full output's {megabytes:.1f} MB into fresh "
@@ -117,7 +119,9 @@ def side_by_side_section(quick):
     text = (
         f"**The paper's example against `solve_ivp`.** In {data['repeat']} interleaved rounds "
         f"in one process, the event integrator with full output takes "
-        f"{1e3 * median['event_full']:.1f} ms (median) and `solve_ivp` DOP853 (rtol 1e-10, "
+        f"{1e3 * median['event_full']:.1f} ms (median; "
+        f"{1e3 * median['event_full_warm']:.1f} ms when run again, its set-up shared) and "
+        "`solve_ivp` DOP853 (rtol 1e-10, "
         f"atol 1e-12, terminal events with a restart at every switch and every road-slope kink, "
         f"`verification/references.py`) {1e3 * ivp:.0f} ms: a ratio of "
         f"{data['ratio_solve_ivp']:.1f} (issue \"Speed\" asks for 100; against the summary "
@@ -130,9 +134,9 @@ def side_by_side_section(quick):
         f"detection and switch location, no histories) takes {1e3 * median['event_summary']:.1f} "
         f"ms from scratch and {1e3 * median['event_summary_warm']:.1f} ms when the coupled "
         "system's set-up is shared, as in a sweep over speed or profile (the runs from scratch "
-        "clear the set-up cache first); forming the {megabytes:.1f} MB of output histories takes the other "
-        f"{1e3 * data['output_cost_s']:.1f} ms, {100 * output_share:.0f}% of the full run, where "
-        f"one bare write of as many bytes into fresh memory takes "
+        f"clear the set-up cache first); forming the {megabytes:.1f} MB of output histories "
+        f"takes the other {1e3 * data['output_cost_s']:.1f} ms, {100 * output_share:.0f}% of "
+        "the full run, where one bare write of as many bytes into fresh memory takes "
         f"{1e3 * median['output_write']:.1f} ms: the output costs "
         f"{data['output_cost_s'] / median['output_write']:.1f} times its memory-traffic floor.")
     checks = [
