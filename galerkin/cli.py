@@ -387,11 +387,20 @@ def _sweep(arguments):
 
     from .sweep import run_sweep
     from .sweep.execute import write_sweep_outputs
+    from .sweep.store import SweepStore
 
     spec = sweep_spec_from_arguments(arguments)
     started = time.perf_counter()
-    rows = run_sweep(spec, arguments.out, workers=arguments.workers, dask=arguments.dask,
-                     quiet=arguments.quiet)
+    try:
+        # in a child (with its worker processes): Ctrl-C kills it at once, even inside a
+        # long LAPACK call; the journal keeps every finished run, flushed as it ended
+        rows = call_interruptibly(run_sweep, spec, arguments.out, workers=arguments.workers,
+                                  dask=arguments.dask, quiet=arguments.quiet)
+    except KeyboardInterrupt:
+        if (Path(arguments.out) / "results.csv").is_file():
+            with SweepStore(arguments.out, spec):  # the Parquet file brought up to the journal
+                pass
+        raise
     seconds = time.perf_counter() - started
     for path in write_sweep_outputs(arguments.out, spec, rows, analyse=arguments.analyse):
         print(f"wrote {path}", file=sys.stderr)

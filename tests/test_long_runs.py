@@ -112,6 +112,28 @@ def test_sigint_inside_a_long_lapack_call_leaves_the_earlier_set(tmp_path):
     assert (out / "summary.json").read_text() == "{}\n"
 
 
+def test_sigint_during_a_sweep_inside_a_long_lapack_call(tmp_path):
+    """``halfcar sweep`` computes in the child too: a run of the FE road with 2048
+    elements spends 20-30 s in the guard's eigh. Ctrl-C there: exit 130 within
+    SIGNAL_TO_EXIT_S, the lock free, the Parquet file brought up to the journal."""
+    from galerkin.directory_lock import DirectoryLock
+    from galerkin.sweep import read_results
+
+    spec = tmp_path / "spec.toml"
+    spec.write_text('[set]\n"run.duration" = 0.01\n[options]\nroad = "fem"\n'
+                    'elements = 2048\n[vary]\nspeed = {low = 2.0, high = 3.0, count = 2}\n')
+    out = tmp_path / "results"
+    process = _start(["sweep", str(spec), "--out", str(out), "--workers", "1", "--quiet"])
+    time.sleep(3.0)  # imports, the road's assembly: then the long call
+    status, waited, err = _signal_and_time(process, signal.SIGINT)
+    assert status == 130, err
+    assert waited <= SIGNAL_TO_EXIT_S, err
+    assert "Traceback" not in err
+    with DirectoryLock(out, ".sweep.lock", RuntimeError):  # nobody holds it
+        pass
+    assert read_results(out) == [] and (out / "results.parquet").is_file()
+
+
 def test_sigterm_inside_a_long_lapack_call(tmp_path):
     """``stability --method dense`` of the FE road with 1024 elements: one
     scipy.linalg.eigvals call on a 4104 x 4104 matrix (about 50 s). SIGTERM
