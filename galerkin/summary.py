@@ -194,20 +194,22 @@ class SummaryRecorder:
         verifying = np.atleast_2d(verifying)
         body = np.abs(np.atleast_1d(body_acceleration))
         self.filled = first + body.size
+        largest = verifying.argmax(axis=0)  # both wheels in one call each: first maxima
+        least = verifying.min(axis=0)
         for j in range(2):
-            values = verifying[:, j]
-            k = int(np.argmax(values))
+            k = int(largest[j])
+            value = verifying[k, j]
             # the tyre force is max(0, s_j Qbar_j) (bilateral: Qbar_j); its first
             # largest sample is Qbar_j's when that is positive, else the first sample
             if not self.system.separation:
-                force = values[k]
-            elif state[j] and values[k] > 0.0:
-                force = values[k]
+                force = value
+            elif state[j] and value > 0.0:
+                force = value
             else:
                 force, k = 0.0, 0
             if force > self._force[j]:
                 self._force[j], self._force_index[j] = force, first + k
-            self._least[j] = min(self._least[j], float(values.min()))
+            self._least[j] = min(self._least[j], float(least[j]))
         k = int(np.argmax(body))
         if body[k] > self._body:
             self._body, self._body_index = body[k], first + k
