@@ -85,3 +85,22 @@ def test_the_cache_is_bounded():
     assert cache.entries == 3
     assert cache.get((4,), lambda: None) == 16 and cache.hits == 1
     assert cache.get((0,), lambda: "rebuilt") == "rebuilt"  # the oldest went first
+
+
+def test_the_cache_is_bounded_in_bytes():
+    """Declared sizes count: a large value is not kept, and the oldest go first."""
+    cache = SetupCache(max_entries=100, max_bytes=4000)
+    assert cache.get(("big",), lambda: "big", weight=lambda value: 1001) == "big"
+    assert cache.entries == 0  # over a quarter of the budget: returned, not kept
+    for key in range(5):
+        cache.get((key,), lambda: key, weight=lambda value: 1000)
+    assert cache.entries == 4 and cache.bytes == 4000
+    assert cache.get((0,), lambda: "rebuilt") == "rebuilt"
+
+
+def test_a_loop_over_large_systems_does_not_keep_their_tables():
+    """A full run of the complete basis at N = 60 declares some 58 MB of tables per
+    contact state: more than a quarter of the budget, so they are not kept."""
+    SETUP_CACHE.clear()
+    simulate(SHORT.replace(duration=0.05), modes=60, basis="full")
+    assert SETUP_CACHE.bytes < 1e6

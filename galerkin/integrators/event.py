@@ -254,8 +254,9 @@ class EventExact(Integrator):
             # (galerkin.setup_cache), its tables of powers already formed
             key = ("propagator", state, self.propagation, self.h, self.substeps,
                    self.omega_max, self._columns_key)
-            self._propagators[state] = cached(self.system, key,
-                                              lambda: self._build_propagator(state))
+            self._propagators[state] = cached(
+                self.system, key, lambda: self._build_propagator(state),
+                weight=lambda propagator: propagator.table_bytes())
         return self._propagators[state]
 
     def _build_propagator(self, state):

@@ -215,6 +215,19 @@ class DensePropagator(Propagator):
         """``P = expm(A h)``."""
         return self._squares[0]
 
+    def table_bytes(self):
+        """An upper bound of the bytes its tables reach (:mod:`galerkin.setup_cache`).
+
+        Powers ``P^(2^l)`` and ``(P^block)^(2^l)`` (at most 64 each, a 64-bit
+        step count), the Taylor stack (:data:`SERIES_TERMS`), the detection
+        rows at every step of a block (twice: the stack and its split) and the
+        observation rows at the output offsets of a block (two offsets).
+        """
+        m, block = self.dimension, self.block
+        observed = 0 if self.observation is None else self.observation.shape[0]
+        return 8 * m * (m * (2 * 64 + SERIES_TERMS)
+                        + block * (2 * self.rows.shape[0] + 2 * observed))
+
     # -- powers ---------------------------------------------------------------
     def _square(self, level):
         """``P^(2^level)`` (cached)."""
