@@ -361,6 +361,17 @@ class ModalPropagator(Propagator):
         self._block_factors = []  # (exp(mu h block)^(2^l), ((E^block)^(2^l))^T)
         self._projected = (None, None)
 
+    def table_bytes(self):
+        """An upper bound of the bytes it holds (:mod:`galerkin.setup_cache`): the modal
+        form (complex ``m x K`` twice), the dense part's powers (at most 64 of each
+        kind), the detection and observation rows at every step of a block (two
+        output offsets)."""
+        m, k, d = self.dimension, self.modes, self.form.dense_matrix.shape[0]
+        width = 2 * k + d  # real coordinates of a block start
+        observed = 0 if self.observation is None else self.observation.shape[0]
+        return 8 * (4 * m * k + m * (m + 2 * d) + 64 * 2 * (d * d + 2 * k)
+                    + width * self.block * (2 * self.rows.shape[0] + 2 * observed))
+
     # -- coordinates ----------------------------------------------------------
     def _coordinates(self, z):
         """``(eta, zeta)`` of ``z``.

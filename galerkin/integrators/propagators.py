@@ -173,6 +173,11 @@ class Propagator:
         shape (2,), N, or None when every mode is resolved."""
         return None
 
+    def table_bytes(self):
+        """An upper bound of the bytes its tables reach, for the set-up cache
+        (:mod:`galerkin.setup_cache`); every subclass gives one."""
+        raise NotImplementedError
+
     def output_offsets(self, first):
         """Offsets of a block's output instants: ``first, first + stride, .. <= block``."""
         return np.arange(first, self.block + 1, self.stride)
