@@ -468,13 +468,11 @@ class ModalPropagator(Propagator):
         return np.ascontiguousarray(stack.reshape(-1, stack.shape[2]).T)
 
     def _rows_transposed(self):
-        """``R`` at steps ``1 .. block``, ordered ``(row, step)`` (cached)."""
-        if self._row_stack is None:
-            r, block = self.rows.shape[0], self.block
-            stack = self._stack(self.rows, np.arange(1, block + 1))   # columns (step, row)
-            self._row_stack = np.ascontiguousarray(
-                stack.reshape(-1, block, r).transpose(0, 2, 1).reshape(stack.shape[0], -1))
-        return self._row_stack
+        """``R`` at steps ``1 .. block``, ordered ``(row, step)`` (kept only as
+        :meth:`_row_stacks`' split)."""
+        r, block = self.rows.shape[0], self.block
+        stack = self._stack(self.rows, np.arange(1, block + 1))   # columns (step, row)
+        return stack.reshape(-1, block, r).transpose(0, 2, 1).reshape(stack.shape[0], -1)
 
     def _outputs_transposed(self, first):
         """``O`` at the block's output offsets from ``first``, ordered ``(offset, column)``."""

@@ -76,7 +76,8 @@ class Propagator:
     *coordinates* (one row per block start, :meth:`block_starts`) and gives
     the detection rows ``R`` and the observation rows ``O`` as stacks acting
     on them (:meth:`_rows_transposed`, :meth:`_outputs_transposed`), so that
-    :meth:`row_values` and :meth:`output_values` are one matrix product each.
+    :meth:`row_values` is one matrix product per detection row and
+    :meth:`output_values` one in all.
 
     Attributes
     ----------
@@ -96,7 +97,6 @@ class Propagator:
         self.observation = observation
         self.stride = int(stride)
         self.block = self.stride * -(-BLOCK_TARGET // self.stride)
-        self._row_stack = None
         self._row_stack_split = None
         self._output_stacks = {}
 
@@ -225,7 +225,8 @@ class DensePropagator(Propagator):
 
         Powers ``P^(2^l)`` and ``(P^block)^(2^l)`` (at most 64 each, a 64-bit
         step count), the Taylor stack (:data:`SERIES_TERMS`), the detection
-        rows at every step of a block (twice: the stack and its split) and the
+        rows at every step of a block (twice: the stack and its split, both held
+        while the split is made) and the
         observation rows at the output offsets of a block (two offsets).
         """
         m, block = self.dimension, self.block
@@ -299,12 +300,9 @@ class DensePropagator(Propagator):
 
     def _rows_transposed(self):
         """``R P^i`` (``i = 1 .. block``) as one (m, r * block) matrix, row-major in
-        ``(r, i)`` (cached)."""
-        if self._row_stack is None:
-            stack = self._row_powers(self.rows, 1, 1, self.block)  # (block, r, m)
-            self._row_stack = np.ascontiguousarray(
-                stack.transpose(1, 0, 2).reshape(-1, self.dimension).T)
-        return self._row_stack
+        ``(r, i)`` (kept only as :meth:`_row_stacks`' split)."""
+        stack = self._row_powers(self.rows, 1, 1, self.block)  # (block, r, m)
+        return stack.transpose(1, 0, 2).reshape(-1, self.dimension).T
 
     def state_at(self, starts, steps):
         """State ``steps`` internal steps after ``starts[0]`` (``0 <= steps <= count * block``)."""
