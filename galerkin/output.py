@@ -372,8 +372,8 @@ class OutputSet:
             self._created = []
 
     def _release(self):
-        if self._lock is not None:
-            self._lock, lock = None, self._lock
+        lock, self._lock = self._lock, None
+        if lock is not None:
             lock.release()
 
     def __enter__(self):

@@ -55,6 +55,7 @@ class SweepStore:
         self._handle = None
         self._writer = None
         self._since_parquet = 0
+        self._directory_lock = None
         self.rows = {}
 
     # -- opening ---------------------------------------------------------------
@@ -97,7 +98,7 @@ class SweepStore:
         self._directory_lock = DirectoryLock(self.directory, LOCK_FILE, refusal).acquire()
 
     def _unlock(self):
-        lock, self._directory_lock = getattr(self, "_directory_lock", None), None
+        lock, self._directory_lock = self._directory_lock, None
         if lock is not None:
             lock.release()
 
