@@ -171,9 +171,6 @@ class Recorder:
         if full_history is None:
             full_history = system.size <= AUTO_FULL_HISTORY_SIZE
         self.stored = system.size if full_history else 4
-        # the verifying values just before the accelerations: with the body
-        # acceleration they are three adjacent columns (the event integrator
-        # writes those three from its detection rows)
         widths = {"coordinates": self.stored, "velocities": self.stored, "verifying": 2,
                   "accelerations": self.stored, "tyre_deflection": 2, "road_deflection": 2}
         self.columns, start = {}, 0
