@@ -7,7 +7,9 @@ Prints, in one run on this machine (one core: BLAS limited to one thread):
    (:func:`verification.benchmark.paper_example_side_by_side`): the event
    integrator with full output and with ``record="summary"``, scipy's
    solve_ivp (DOP853, rtol 1e-10, atol 1e-12, terminal events with restarts,
-   every output recorded), the paper's fixed-step procedure at dt = 1e-4 s
+   every output recorded; with restarts at the kinks too, the accuracy
+   reference, and at events only, the form issue 16's 100x was measured
+   against), the paper's fixed-step procedure at dt = 1e-4 s
    and one bare write of the output's bytes - medians, the ratios, the output
    cost and how far solve_ivp's switch instants are from the event
    integrator's (targets: :data:`verification.benchmark.PAPER_EXAMPLE_TARGETS`);
@@ -22,7 +24,7 @@ and writes ``results.json``, ``work_precision.png``, ``cost_vs_size.json`` and
 
 ``--readme`` measures nothing: it prints the README's speed paragraph from
 ``results.json`` and ``cost_vs_size.json`` in ``DIR``
-(``tests/test_readme_speed.py`` checks that the README holds it).
+(``tests/test_study_speed.py`` checks that the README holds it).
 """
 
 from __future__ import annotations
@@ -49,13 +51,14 @@ from verification.benchmark import (  # noqa: E402
 def paper_example(quick):
     """Section 1: the paper's example, side by side."""
     data = paper_example_side_by_side(repeat=3 if quick else 7, paper_procedure=True,
-                                      tighter_rtol=None if quick else 1e-12)
+                                      tighter_rtol=None if quick else 1e-12, events_only=True)
     data["targets"] = PAPER_EXAMPLE_TARGETS
     labels = {"event_full": "event, full output (this project)",
               "event_summary": "event, record='summary'",
               "event_full_warm": "event, full output, set-up shared",
               "event_summary_warm": "event, record='summary', set-up shared",
               "solve_ivp_dop853": "solve_ivp DOP853 rtol 1e-10 + events",
+              "solve_ivp_dop853_events_only": "the same, restarts at events only",
               "paper_procedure": "paper procedure, dt = 1e-4 s",
               "output_write": f"one write of {data['output_bytes'] / 1e6:.1f} MB"}
     for key, label in labels.items():
@@ -64,6 +67,9 @@ def paper_example(quick):
     print(f"   ratio solve_ivp / event (medians)   = {data['ratio_solve_ivp']:8.1f}"
           f"  (target >= {PAPER_EXAMPLE_TARGETS['ratio_solve_ivp']:g})")
     print(f"   ratio solve_ivp / summary (medians) = {data['ratio_solve_ivp_summary']:8.1f}")
+    print(f"   ratio events-only solve_ivp / event = {data['ratio_solve_ivp_events_only']:8.1f}"
+          f"  (set-up shared: {data['ratio_solve_ivp_events_only_warm']:.1f}; its switch "
+          f"instants {data['events_only_switch_agreement_s']:.1e} s)")
     print(f"   ratio paper procedure / event       = {data['ratio_paper']:8.1f}")
     print(f"   output histories (full - summary)   = {data['output_cost_s'] * 1e3:8.2f} ms")
     print(f"   switch instants, event vs solve_ivp : {data['switch_agreement_s']:.1e} s"

@@ -139,7 +139,7 @@ def switch_agreement(switches, reference):
 
 
 def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
-                               tighter_rtol=None):
+                               tighter_rtol=None, events_only=False):
     """The event integrator against ``solve_ivp`` on one scenario, in one process.
 
     Contenders, timed in ``repeat`` interleaved rounds (:func:`interleaved_times`)
@@ -151,8 +151,11 @@ def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
     profile), ``solve_ivp``
     DOP853 at rtol 1e-10, atol 1e-12 with terminal events and restarts at the
     kinks, recording every output (:func:`~verification.references.solve_ivp_reference`),
-    one write of the full output's bytes into fresh memory (:func:`write_once`)
-    and, with ``paper_procedure``, ``simulate(scenario, integrator="paper")``.
+    one write of the full output's bytes into fresh memory (:func:`write_once`),
+    with ``events_only`` the same ``solve_ivp`` without the restarts at the
+    kinks (``restart_at_kinks=False``: the form issue 16's 100x target was
+    measured against, ``"solve_ivp_dop853_events_only"``) and, with
+    ``paper_procedure``, ``simulate(scenario, integrator="paper")``.
     Each is called once before the rounds (imports, caches).
 
     The full run minus the summary run (their median difference within a
@@ -171,6 +174,8 @@ def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
         Also run ``solve_ivp`` once (untimed) at this rtol (atol 1e-2 of it)
         and measure how far its switch instants are from the event
         integrator's: whether the difference at rtol 1e-10 is ``solve_ivp``'s.
+    events_only : bool
+        Also time ``solve_ivp`` with restarts at events only (about 1 s a run).
 
     Returns
     -------
@@ -182,7 +187,9 @@ def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
         (summary against full run: 0 when bit-identical), ``"contact_loss_agreement_s"``,
         ``"switch_count"``, ``"repeat"``, ``"sample_count"`` and, when requested,
         ``"ratio_paper"``, ``"paper_procedure_error_s"``, ``"tighter_rtol"``,
-        ``"tighter_switch_agreement_s"``.
+        ``"tighter_switch_agreement_s"``, ``"ratio_solve_ivp_events_only"`` (and
+        ``..._summary``, ``..._warm``: over the summary run and the full run with the
+        set-up shared), ``"events_only_switch_agreement_s"``.
     """
     scenario = paper_scenario() if scenario is None else scenario
 
@@ -199,11 +206,14 @@ def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
         "event_summary_warm": lambda: simulate(scenario, record="summary"),
         "solve_ivp_dop853": lambda: solve_ivp_reference(scenario, record_outputs=True),
     }
+    if events_only:
+        contenders["solve_ivp_dop853_events_only"] = lambda: solve_ivp_reference(
+            scenario, record_outputs=True, restart_at_kinks=False)
     if paper_procedure:
         contenders["paper_procedure"] = lambda: simulate(scenario, integrator="paper")
     with single_threaded_blas():
         warm = {label: run() for label, run in contenders.items()
-                if label != "solve_ivp_dop853"}
+                if not label.startswith("solve_ivp")}
         solve_ivp_reference(scenario.replace(duration=min(scenario.run.duration, 0.05)))
         contenders["output_write"] = write_once(output_bytes(warm["event_full"]))
         times, values = interleaved_times(contenders, repeat)
@@ -225,6 +235,13 @@ def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
         "contact_loss_agreement_s": contact_loss_error(ivp.contact_loss_time,
                                                        full.contact_loss_time),
     }
+    if events_only:
+        slow = median["solve_ivp_dop853_events_only"]
+        data["ratio_solve_ivp_events_only"] = slow / median["event_full"]
+        data["ratio_solve_ivp_events_only_warm"] = slow / median["event_full_warm"]
+        data["ratio_solve_ivp_events_only_summary"] = slow / median["event_summary"]
+        data["events_only_switch_agreement_s"] = switch_agreement(
+            full.switches, values["solve_ivp_dop853_events_only"].switches)
     if paper_procedure:
         data["ratio_paper"] = median["paper_procedure"] / median["event_full"]
         data["paper_procedure_error_s"] = contact_loss_error(
@@ -605,6 +622,9 @@ def readme_speed_text(example, cost):
          median["event_summary_warm"], summary_switches),
         ("`solve_ivp` DOP853, rtol 1e-10, atol 1e-12, events, restarts at kinks, every output "
          "recorded", ivp, f"{example['switch_agreement_s']:.1e} s"),
+        ("the same `solve_ivp`, restarts at events only (the form the 100x target was "
+         "measured against)", median["solve_ivp_dop853_events_only"],
+         f"{example['events_only_switch_agreement_s']:.1e} s"),
         ("the paper's procedure, dt = 1e-4 s", median["paper_procedure"],
          f"contact-loss times {example['paper_procedure_error_s']:.1e} s off"),
     ]
@@ -624,7 +644,11 @@ def readme_speed_text(example, cost):
         "shared), "
         f"{targets['ratio_solve_ivp']:g}x `solve_ivp` "
         f"({_verdict(example['ratio_solve_ivp'] >= targets['ratio_solve_ivp'])}: "
-        f"{example['ratio_solve_ivp']:.1f}x), switch instants within "
+        f"{example['ratio_solve_ivp']:.1f}x; against `solve_ivp` with restarts at events "
+        f"only, the form the target was measured against, "
+        f"{example['ratio_solve_ivp_events_only']:.1f}x from scratch and "
+        f"{example['ratio_solve_ivp_events_only_warm']:.1f}x with the set-up shared), "
+        "switch instants within "
         f"{targets['switch_agreement_s']:g} s "
         f"({_verdict(example['switch_agreement_s'] <= targets['switch_agreement_s'])}); "
         f"the summary mode within {1e3 * targets['event_summary_s']:g} ms "

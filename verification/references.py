@@ -290,6 +290,20 @@ class _RoadPiece:
         return height, rate
 
 
+class _WholeRoad:
+    """The road read afresh at every instant (:meth:`~galerkin.road_profile.RoadProfile.
+    polynomial`), kinks and all: what a ``solve_ivp`` run without restarts at
+    the kinks sees (its step control meets each kink as a jump of the slope)."""
+
+    def __init__(self, profile):
+        self.profile = profile
+
+    def height_and_rate(self, t):
+        """``(r_j, r_j')`` under both wheels at ``t`` (right limits at a kink), m and m/s."""
+        taylor = self.profile.polynomial(float(t))
+        return taylor[:, 0], taylor[:, 1]
+
+
 class _FirstOrderSystem:
     """``x = [q, q']``, ``x' = [q', M^-1 (F(t, s) - C(s) q' - K(s) q)]`` for one system.
 
@@ -394,13 +408,15 @@ class _ReferenceRun:
                 self.switches.append(Switch(float(t), wheel, contact[wheel]))
         return contact
 
-    def integrate_piece(self, start, stop, x, contact):
-        """From ``start`` to ``stop`` (no kink inside), restarting at every event.
+    def integrate_piece(self, start, stop, x, contact, piece=None):
+        """From ``start`` to ``stop``, restarting at every event.
 
-        Returns the state at ``stop`` and the contact state there.
+        ``piece`` reads the road (default: the :class:`_RoadPiece` from
+        ``start``, valid when no kink lies inside). Returns the state at
+        ``stop`` and the contact state there.
         """
         model, t = self.model, start
-        piece = _RoadPiece(model.system.scenario.profile, start)
+        piece = _RoadPiece(model.system.scenario.profile, start) if piece is None else piece
         while t < stop:
             arguments = dict(self.options, **self._output_request(t, stop))
             if self.options["method"] in IMPLICIT_METHODS:
@@ -445,7 +461,7 @@ class _ReferenceRun:
 
 def solve_ivp_reference(scenario, road="galerkin", method="DOP853", rtol=1e-10, atol=1e-12,
                         separation=True, tyre_reading="centre", *, record_outputs=False,
-                        **road_options):
+                        restart_at_kinks=True, **road_options):
     """The coupled model integrated by ``solve_ivp`` with events and restarts.
 
     How one would write the model with SciPy alone: the first-order form of
@@ -481,6 +497,16 @@ def solve_ivp_reference(scenario, road="galerkin", method="DOP853", rtol=1e-10, 
         (``t_eval``), as the integrators do: the like-for-like work of the
         speed benchmark. It does not change the steps taken, so neither the
         switches nor the final state.
+    restart_at_kinks : bool
+        ``True`` (default): as above. ``False``: one ``solve_ivp`` call per
+        contact state over the whole run, the road read at every instant,
+        restarts only at events - the form one writes first, and the form
+        issue 16's speed target was measured against. Its step control meets
+        every kink as a jump of the slope (rejected steps: about 2.5 times
+        the cost on the paper's example), and a switch that falls at a kink,
+        where the verifying value jumps rather than crosses zero, is located
+        only as well as the event root-finder meets a jump. For timing, not
+        as the accuracy reference.
 
     Returns
     -------
@@ -504,11 +530,17 @@ def solve_ivp_reference(scenario, road="galerkin", method="DOP853", rtol=1e-10, 
                         grid if record_outputs else None)
     x = np.concatenate([static_state(system).coordinates, np.zeros(system.size)])
     contact = (1, 1)
-    kinks = [t for t in scenario.profile.kink_times() if 0.0 < t < end]
-    for start, stop in zip([0.0] + kinks, kinks + [end]):
-        if separation:  # at t = 0 a bump may start with a jump of Qbar, as at every kink
-            contact = run.settle_at(start, x, contact)
-        x, contact = run.integrate_piece(start, stop, x, contact)
+    if restart_at_kinks:
+        kinks = [t for t in scenario.profile.kink_times() if 0.0 < t < end]
+        for start, stop in zip([0.0] + kinks, kinks + [end]):
+            if separation:  # at t = 0 a bump may start with a jump of Qbar, as at every kink
+                contact = run.settle_at(start, x, contact)
+            x, contact = run.integrate_piece(start, stop, x, contact)
+    else:
+        if separation:
+            contact = run.settle_at(0.0, x, contact)
+        x, contact = run.integrate_piece(0.0, end, x, contact,
+                                         _WholeRoad(scenario.profile))
     intervals = separation_intervals(run.switches, (1, 1), end)
     loss = [sum(b - a for a, b in wheel) for wheel in intervals]
     return IvpReference(switches=run.switches, separation_intervals=intervals,

@@ -92,7 +92,8 @@ def figure_section(data):
 def side_by_side_section(quick):
     """The paper's example, full output, beside solve_ivp DOP853: ratio, agreement, output cost."""
     data = paper_example_side_by_side(
-        repeat=SIDE_BY_SIDE_ROUNDS[quick], tighter_rtol=None if quick else TIGHTER_RTOL)
+        repeat=SIDE_BY_SIDE_ROUNDS[quick], tighter_rtol=None if quick else TIGHTER_RTOL,
+        events_only=not quick)
     median, best = data["median_s"], data["best_s"]
     ivp = median["solve_ivp_dop853"]
     megabytes = data["output_bytes"] / 1e6
@@ -104,10 +105,13 @@ def side_by_side_section(quick):
                                     "sweep's run over speed or profile)",
               "solve_ivp_dop853": "solve_ivp DOP853, rtol 1e-10, atol 1e-12, events, "
                                   "restarts at kinks, every output recorded",
+              "solve_ivp_dop853_events_only": "the same solve_ivp, restarts at events only "
+                                              "(the issue's baseline form)",
               "output_write": f"one write of the full output's {megabytes:.1f} MB into fresh "
                               "memory"}
     rows = [[labels[key], 1e3 * median[key], 1e3 * best[key],
-             ivp / median[key] if key != "output_write" else None] for key in labels]
+             ivp / median[key] if key != "output_write" else None] for key in labels
+            if key in median]
     rows.append(["output histories: full run minus summary run (median within a round)",
                  1e3 * data["output_cost_s"], None, None])
     table = Table("speed_paper_example", "The paper's example (odd basis, N = 5, 5 s, "
@@ -130,6 +134,13 @@ def side_by_side_section(quick):
         + (f"; at rtol {data['tighter_rtol']:g} `solve_ivp` comes to "
            f"{data['tighter_switch_agreement_s']:.1e} s of them, so the difference at rtol "
            "1e-10 is `solve_ivp`'s own error" if "tighter_rtol" in data else "")
+        + (f". Without the restarts at the kinks (events only, the form the issue's 100x was "
+           f"measured against), `solve_ivp` takes {1e3 * median['solve_ivp_dop853_events_only']:.0f}"
+           f" ms, {data['ratio_solve_ivp_events_only']:.1f} times the full run from scratch and "
+           f"{data['ratio_solve_ivp_events_only_warm']:.1f} times it with the set-up shared, "
+           "its step control meeting every kink as a jump of the slope; its switch instants "
+           f"agree to {data['events_only_switch_agreement_s']:.1e} s"
+           if "ratio_solve_ivp_events_only" in data else "")
         + f". What bounds the remaining time: the summary run (the same propagation, contact "
         f"detection and switch location, no histories) takes {1e3 * median['event_summary']:.1f} "
         f"ms from scratch and {1e3 * median['event_summary_warm']:.1f} ms when the coupled "
