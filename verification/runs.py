@@ -142,6 +142,49 @@ class Runner:
             self._records[run] = RunRecord(run, kept, seconds)
         return self._records[run]
 
+    def prefetch(self, runs, workers=1):
+        """Simulate those of ``runs`` not yet recorded, on ``workers`` processes.
+
+        For studies whose runs take minutes each: afterwards calling the
+        runner with any of ``runs`` returns at once. Records are kept in the
+        order of ``runs``; each run's wall time is measured in its worker.
+        With ``workers=1`` the runs are simulated here, one after another.
+
+        Parameters
+        ----------
+        runs : iterable of Run
+        workers : int
+            Processes, 1 or more (forked on Linux, as the sweeps' workers).
+
+        Raises
+        ------
+        ParameterError
+            ``workers`` is not a positive integer, or an item is not a Run.
+        """
+        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+            raise ParameterError("workers", workers, "a positive integer")
+        pending = []
+        for run in runs:
+            if not isinstance(run, Run):
+                raise ParameterError("run", run, "a verification.runs.Run")
+            if run not in self._records and run not in pending:
+                pending.append(run)
+        if workers == 1 or len(pending) < 2:
+            for run in pending:
+                self.record(run)
+            return
+        import multiprocessing
+        import sys
+        from concurrent.futures import ProcessPoolExecutor
+
+        context = multiprocessing.get_context("fork" if sys.platform == "linux" else "spawn")
+        with ProcessPoolExecutor(max_workers=min(workers, len(pending)),
+                                 mp_context=context) as pool:
+            done = list(pool.map(_simulate_timed, pending))
+        for run, (result, seconds) in zip(pending, done):
+            kept = result if self._keep is None else self._keep(result)
+            self._records[run] = RunRecord(run, kept, seconds)
+
     @property
     def records(self):
         """Every record, in the order the runs were first asked for (tuple)."""
@@ -151,3 +194,10 @@ class Runner:
     def wall_seconds(self):
         """Total wall time of the simulations, s."""
         return sum(record.wall_seconds for record in self._records.values())
+
+
+def _simulate_timed(run):
+    """``(run.simulate(), wall seconds)``: the work of one :meth:`Runner.prefetch` worker."""
+    started = time.perf_counter()
+    result = run.simulate()
+    return result, time.perf_counter() - started

@@ -1,0 +1,48 @@
+"""verification.runs: a Runner simulates each Run once, here or on worker processes."""
+
+import pytest
+
+from galerkin.errors import ParameterError
+from galerkin.scenario import paper_scenario
+from verification.runs import Run, Runner
+
+SHORT = paper_scenario().replace(duration=0.9)  # the first separation and its landing
+
+
+def _runs():
+    return [Run.of(SHORT, modes=modes, basis="odd", full_history=False) for modes in (3, 5, 7)]
+
+
+def test_prefetch_on_workers_gives_what_the_runner_computes_itself():
+    here, there = Runner(), Runner()
+    expected = [here(run) for run in _runs()]
+    there.prefetch(list(reversed(_runs())) + _runs()[:1], workers=2)  # a duplicate too
+    assert len(there.records) == 3
+    # kept in the order given, each once
+    assert [record.run for record in there.records] == list(reversed(_runs()))
+    for run, result in zip(_runs(), expected):
+        record = there.record(run)
+        assert record.wall_seconds > 0
+        # the same arithmetic in another process: the same bits
+        assert [s.time for s in record.result.switches] == [s.time for s in result.switches]
+        assert len(result.switches) == 2
+    records = there.records
+    there.prefetch(_runs(), workers=2)  # nothing left to simulate
+    assert all(a is b for a, b in zip(there.records, records))
+
+
+def test_prefetch_applies_keep_and_runs_here_with_one_worker():
+    runner = Runner(keep=lambda result: len(result.switches))
+    runner.prefetch(_runs()[:2], workers=1)
+    assert [record.result for record in runner.records] == [2, 2]
+
+
+@pytest.mark.parametrize("workers", [0, -1, 1.5, True, "2"])
+def test_prefetch_refuses_a_bad_worker_count(workers):
+    with pytest.raises(ParameterError, match="workers"):
+        Runner().prefetch(_runs(), workers=workers)
+
+
+def test_prefetch_refuses_what_is_not_a_run():
+    with pytest.raises(ParameterError, match="run"):
+        Runner().prefetch([object()], workers=2)
