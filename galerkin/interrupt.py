@@ -34,10 +34,24 @@ dense matrices of 200 MB each at N = 5000) are not copied back: after the
 fork both processes hold them at the same address, and the value's
 references to them are sent as their ``id``.
 
-Without ``os.fork`` (not POSIX), outside the main thread, or inside such a
-child already, the function is called directly; then Ctrl-C acts when the
-current C call returns. ``HALFCAR_IN_PROCESS=1`` in the environment does the
-same (for profilers and debuggers).
+Without ``os.fork`` (not POSIX), outside the main thread, while other Python
+threads run, or inside such a child already, the function is called
+directly; then Ctrl-C acts when the current C call returns.
+``HALFCAR_IN_PROCESS=1`` in the environment does the same (for profilers and
+debuggers).
+
+Why not with other threads. A fork copies only the calling thread: a lock
+another thread holds at that instant stays held in the child, which hangs
+when it takes it (e.g. tqdm's monitor thread takes tqdm's lock every 10 s,
+and a sweep's progress bar takes it too) - the deadlock Python >= 3.12 warns
+of ("This process is multi-threaded, use of fork() may lead to deadlocks in
+the child"). Whether the locks the function needs are free cannot be known,
+so with another thread running it is called in this process. BLAS's worker
+threads need no such care: OpenBLAS (numpy's and scipy's) stops them in its
+own ``pthread_atfork`` handler before the fork and starts them again when
+next needed (measured in the parent: 3 threads just before ``os.fork``, 1
+just after), so the command line, one Python thread, forks without the
+warning.
 
 Cost: a fork and the pickling of the value, 10-60 ms (the paper's example:
 25 ms in-process, 75 ms forked, on a loaded machine).
@@ -75,6 +89,7 @@ def forking_available():
     """True if :func:`call_interruptibly` will run its function in a child process."""
     return (hasattr(os, "fork") and not _inside_child
             and threading.current_thread() is threading.main_thread()
+            and threading.active_count() == 1  # no other thread: see the module docstring
             and os.environ.get(IN_PROCESS_VARIABLE, "") not in ("1", "true", "yes"))
 
 

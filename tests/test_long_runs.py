@@ -4,7 +4,9 @@
   SIGINT and SIGTERM act within a fraction of a second even inside a single
   LAPACK call (which holds the interpreter lock: a thread could not help),
   and leave no partial output. Tested with real subprocesses that are in
-  such a call when the signal arrives.
+  such a call when the signal arrives. It never forks while another thread
+  runs (Python >= 3.12's "multi-threaded, use of fork() may lead to
+  deadlocks" warning), and BLAS's threads do not count.
 * :mod:`galerkin.cost`: the estimate, the refusal of runs estimated longer
   than ten minutes, the opt-in, the record in the result's settings and the
   phases shown on stderr.
@@ -33,7 +35,7 @@ import scipy.linalg as la
 from galerkin import ParameterError, paper_scenario, simulate, stability
 from galerkin.cli import main
 from galerkin.cost import LONG_RUN_S, CostEstimate, LongRunError, check_run_cost, estimate_run
-from galerkin.interrupt import IN_PROCESS_VARIABLE, call_interruptibly
+from galerkin.interrupt import IN_PROCESS_VARIABLE, call_interruptibly, forking_available
 from galerkin.output import open_output_set, verify_output_set
 from galerkin.phases import recording
 from galerkin.road_models import build_road
@@ -175,21 +177,91 @@ def _zombie(pid):
 # ---------------------------------------------------------------------------
 # call_interruptibly in this process
 # ---------------------------------------------------------------------------
+FORK_WARNING = "is multi-threaded, use of fork() may lead to deadlocks"
+"""Python >= 3.12's DeprecationWarning on a fork with other threads. It cannot be
+made an error: CPython clears the exception the warning raises, so a test must
+record the warnings (``-W error::DeprecationWarning`` only hides it)."""
+
+
+def _require_forking():
+    """Skip a test of the child itself when this process would not fork: a thread
+    left running by earlier tests (tqdm's monitor and Dask's offload thread stay
+    after tests/test_sweep.py) makes the call run in-process, and the killed-child
+    test would then kill pytest."""
+    if not forking_available():
+        pytest.skip("call_interruptibly calls in-process here (threads "
+                    f"{[t.name for t in threading.enumerate()]})")
+
+
+def _sigint_after(seconds):
+    """SIGINT to this process in ``seconds``, from an interval timer: no thread,
+    so the call still forks. The child inherits no timer (POSIX)."""
+    previous = signal.signal(signal.SIGALRM, lambda *_: os.kill(os.getpid(), signal.SIGINT))
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    return previous
+
+
 def test_interrupt_inside_one_lapack_call_acts_at_once():
     """scipy.linalg.eigvals holds the interpreter lock for its whole call (1-2 s
     here); in the child it is killed, and KeyboardInterrupt reaches the caller
     within 0.5 s of the signal (a loaded machine; milliseconds otherwise)."""
+    _require_forking()
     matrix = np.random.default_rng(1).standard_normal((1500, 1500))
-    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
     started = time.monotonic()
-    with pytest.raises(KeyboardInterrupt):
-        call_interruptibly(la.eigvals, matrix)
+    previous = _sigint_after(0.3)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            call_interruptibly(la.eigvals, matrix)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
     assert time.monotonic() - started <= 0.3 + 0.5
-    timer.join()
+
+
+def test_no_fork_while_another_thread_runs():
+    """A lock that another thread holds at the fork stays held in the child, so
+    with a thread running (here one waiting for an event) the function runs in
+    this process, and Python >= 3.12 has no fork to warn of."""
+    release = threading.Event()
+    other = threading.Thread(target=release.wait, name="waiting", daemon=True)
+    other.start()
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            pid = call_interruptibly(os.getpid)
+    finally:
+        release.set()
+        other.join()
+    assert [str(w.message) for w in caught if FORK_WARNING in str(w.message)] == []
+    assert pid == os.getpid()
+
+
+def test_blas_threads_do_not_stop_the_fork_or_make_it_warn():
+    """OpenBLAS stops its worker threads in its own pthread_atfork handler, so a
+    process whose only other threads are BLAS's forks without the warning. In a
+    fresh interpreter (no threads left by other tests), with both OpenBLAS
+    libraries' threads started (numpy's matrix product, scipy's eigvals)."""
+    code = (
+        "import os, numpy as np, scipy.linalg\n"
+        "from galerkin.interrupt import call_interruptibly\n"
+        "matrix = np.random.default_rng(0).standard_normal((300, 300))\n"
+        "matrix @ matrix, scipy.linalg.eigvals(matrix)\n"
+        "threads = len(os.listdir('/proc/self/task'))\n"
+        "print(threads, call_interruptibly(os.getpid) != os.getpid())\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT), OPENBLAS_NUM_THREADS="2")
+    env.pop(IN_PROCESS_VARIABLE, None)
+    done = subprocess.run([sys.executable, "-W", "always::DeprecationWarning", "-c", code],
+                          cwd=ROOT, env=env, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    threads, forked = done.stdout.split()
+    if int(threads) == 1:
+        pytest.skip("BLAS started no worker threads here (one core, or not OpenBLAS)")
+    assert forked == "True"
+    assert FORK_WARNING not in done.stderr
 
 
 def test_value_exception_warnings_and_streams_come_back(capsys):
+    _require_forking()
     scenario = paper_scenario().replace(duration=0.2)
     road = galerkin_road(scenario, modes=20, basis="full")
     result = call_interruptibly(simulate, scenario, road=road, shared=(road,))
@@ -216,6 +288,7 @@ def test_value_exception_warnings_and_streams_come_back(capsys):
 
 
 def test_a_killed_child_and_the_in_process_switch(monkeypatch):
+    _require_forking()
     with pytest.raises(RuntimeError, match="killed by signal 9"):
         call_interruptibly(lambda: os.kill(os.getpid(), signal.SIGKILL))
     monkeypatch.setenv(IN_PROCESS_VARIABLE, "1")
