@@ -129,6 +129,20 @@ def test_two_worker_processes_give_the_serial_results(tmp_path):
     assert without_timing(parallel) == without_timing(serial)
 
 
+def test_the_progress_bar_starts_no_thread_before_the_pool_forks(tmp_path, capsys):
+    """A lock held by another thread at a fork stays held in the child: the shown bar
+    (made before the worker pool forks) must not start tqdm's monitor thread."""
+    import threading
+
+    def monitors():
+        return {t for t in threading.enumerate() if type(t).__name__ == "TMonitor"}
+
+    before = monitors()
+    rows = run_sweep(spec_of(GRID), tmp_path, workers=2, quiet=False)
+    assert monitors() <= before
+    assert len(rows) == 4 and "sweep" in capsys.readouterr().err
+
+
 def test_a_killed_sweeps_lock_goes_with_its_process(tmp_path):
     """The lock is an flock: a writer killed with SIGKILL leaves nothing to take over."""
     import signal

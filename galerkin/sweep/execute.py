@@ -12,6 +12,7 @@ not started, and keeps what has finished.
 
 from __future__ import annotations
 
+import functools
 import os
 import sys
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -30,11 +31,23 @@ def default_workers():
         return os.cpu_count() or 1
 
 
-def _progress(total, quiet):
+@functools.lru_cache(maxsize=None)
+def _progress_class():
+    """tqdm without its monitor thread (imported on first use: tqdm is slow to import).
+
+    The worker pool forks after the bar exists, and a lock that a thread holds
+    at a fork stays held in the child (Python >= 3.12 warns of it)."""
     from tqdm import tqdm
 
-    return tqdm(total=total, disable=quiet, file=sys.stderr, unit="run", smoothing=0.1,
-                desc="sweep")
+    class SweepProgress(tqdm):
+        monitor_interval = 0
+
+    return SweepProgress
+
+
+def _progress(total, quiet):
+    return _progress_class()(total=total, disable=quiet, file=sys.stderr, unit="run",
+                             smoothing=0.1, desc="sweep")
 
 
 def _serial(pending, scenario, spec, store, bar):
