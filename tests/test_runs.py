@@ -16,7 +16,10 @@ def _runs():
 def test_prefetch_on_workers_gives_what_the_runner_computes_itself():
     here, there = Runner(), Runner()
     expected = [here(run) for run in _runs()]
-    there.prefetch(list(reversed(_runs())) + _runs()[:1], workers=2)  # a duplicate too
+    reported = []
+    there.prefetch(list(reversed(_runs())) + _runs()[:1], workers=2,  # a duplicate too
+                   progress=lambda done, total, run, seconds: reported.append((done, total)))
+    assert reported == [(1, 3), (2, 3), (3, 3)]
     assert len(there.records) == 3
     # kept in the order given, each once
     assert [record.run for record in there.records] == list(reversed(_runs()))

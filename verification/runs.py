@@ -142,7 +142,7 @@ class Runner:
             self._records[run] = RunRecord(run, kept, seconds)
         return self._records[run]
 
-    def prefetch(self, runs, workers=1):
+    def prefetch(self, runs, workers=1, progress=None):
         """Simulate those of ``runs`` not yet recorded, on ``workers`` processes.
 
         For studies whose runs take minutes each: afterwards calling the
@@ -155,6 +155,8 @@ class Runner:
         runs : iterable of Run
         workers : int
             Processes, 1 or more (forked on Linux, as the sweeps' workers).
+        progress : callable, optional
+            ``progress(done, total, run, seconds)`` after each run finishes.
 
         Raises
         ------
@@ -170,18 +172,27 @@ class Runner:
             if run not in self._records and run not in pending:
                 pending.append(run)
         if workers == 1 or len(pending) < 2:
-            for run in pending:
-                self.record(run)
+            for done, run in enumerate(pending, 1):
+                record = self.record(run)
+                if progress is not None:
+                    progress(done, len(pending), run, record.wall_seconds)
             return
         import multiprocessing
         import sys
-        from concurrent.futures import ProcessPoolExecutor
+        from concurrent.futures import ProcessPoolExecutor, as_completed
 
         context = multiprocessing.get_context("fork" if sys.platform == "linux" else "spawn")
+        finished = {}
         with ProcessPoolExecutor(max_workers=min(workers, len(pending)),
                                  mp_context=context) as pool:
-            done = list(pool.map(_simulate_timed, pending))
-        for run, (result, seconds) in zip(pending, done):
+            futures = {pool.submit(_simulate_timed, run): run for run in pending}
+            for future in as_completed(futures):
+                run = futures[future]
+                finished[run] = future.result()
+                if progress is not None:
+                    progress(len(finished), len(pending), run, finished[run][1])
+        for run in pending:  # in the order given
+            result, seconds = finished[run]
             kept = result if self._keep is None else self._keep(result)
             self._records[run] = RunRecord(run, kept, seconds)
 
