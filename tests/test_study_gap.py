@@ -5,7 +5,9 @@ every check passes - the bands in the report are the bands tested here -
 that its numbers hang together, and that its figure draws.
 """
 
+import json
 import math
+from pathlib import Path
 
 import matplotlib
 
@@ -17,8 +19,11 @@ from matplotlib.figure import Figure as MplFigure  # noqa: E402
 
 from galerkin import paper_scenario, simulate  # noqa: E402
 from verification.report import STUDIES  # noqa: E402
-from verification.study_gap import (LEVELS, SHIFT, gap_study, instants_of,  # noqa: E402
-                                    shifted_scenario)
+from verification.study_gap import (FINE_LEVELS, LEVELS, SHIFT, TARGET, gap_study,  # noqa: E402
+                                    instants_of, readme_gap_text, shifted_scenario)
+
+ROOT = Path(__file__).resolve().parents[1]
+FINE_RESULTS = ROOT / "benchmarks" / "results" / "gap" / "report.json"
 
 
 @pytest.fixture(scope="module")
@@ -71,7 +76,7 @@ def test_levels_compare_like_with_like():
     finest step, and the mesh refinement the finest mesh at it (the study's
     budget, <= 15 s quick and <= 90 s full on one core, is measured by
     ``halfcar report``, not here)."""
-    for levels in LEVELS.values():
+    for levels in (*LEVELS.values(), FINE_LEVELS):
         assert levels.fem_substeps[-1] in levels.alpha_substeps
         assert list(levels.fem_elements) == sorted(levels.fem_elements)
         assert list(levels.galerkin) == sorted(levels.galerkin)
@@ -90,3 +95,24 @@ def test_landing_is_the_bump_end(study):
     assert not math.isnan(study.data["fem_time"][str(LEVELS[True].fem_substeps[-1])]
                           ["landing_s"])
     assert SHIFT == pytest.approx(0.45)
+
+
+def test_readme_text_is_the_study_numbers(study):
+    """The README's paragraph quotes the study's largest differences and bands."""
+    text = " ".join(readme_gap_text({"studies": {"gap": {"data": study.data}}}).split())
+    worst = max(abs(d) for d in study.data["gap_s"])
+    assert f"differ by at most {worst:.2g} s" in text
+    assert f"{max(study.data['fem_band_s']):.2g} s for the FE road" in text
+    met = max(worst, *map(abs, study.data["loss_gap_s"])) <= TARGET
+    assert f"target {TARGET:g} s: {'met' if met else 'not met'}" in text
+
+
+@pytest.mark.skipif(not FINE_RESULTS.exists(), reason="no results of benchmarks/gap.py")
+def test_readme_gap_paragraph_is_the_committed_fine_study():
+    report = json.loads(FINE_RESULTS.read_text())
+    assert report["studies"]["gap"]["data"]["levels"]["fem_elements"] == list(
+        FINE_LEVELS.fem_elements)
+    assert report["checks_passed"] == report["checks_total"]
+    prose = " ".join((ROOT / "README.md").read_text().split())
+    assert " ".join(readme_gap_text(report).split()) in prose, \
+        "README gap paragraph: run python benchmarks/gap.py --readme"

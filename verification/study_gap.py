@@ -38,6 +38,7 @@ merged by :func:`~verification.study.merge_sections`.
 from __future__ import annotations
 
 import math
+import textwrap
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,10 +64,11 @@ INSTANTS = ("t1 first separation", "t2 landing", "t3 second separation")
 TARGET = 1e-6
 """s; the agreement asked for (issue 16)."""
 
-RUN_OPTIONS = dict(full_history=False, check_stability=False)
+RUN_OPTIONS = dict(full_history=False, check_stability=False, allow_long=True)
 """With the patch-mean reading every contact state is passive (stable) for every
 mesh and basis (:mod:`galerkin.system`); the centre-reading Galerkin levels
-used here are stable too (``study_cross_model``)."""
+used here are stable too (``study_cross_model``). The finest FE runs of
+:data:`FINE_LEVELS` take minutes each, which the cost guard would refuse."""
 
 
 @dataclass(frozen=True)
@@ -86,6 +88,11 @@ class Levels:
         Substeps of the finest mesh, coarse to fine.
     galerkin_band : float
         s; the largest last change in ``N`` (patch-mean) accepted as converged.
+    agreement_band : float
+        s; the largest FE-minus-Galerkin switch-instant difference at the finest
+        levels the check accepts.
+    agreement_why : str
+        What that band rests on (the measurement it was set from).
     """
 
     galerkin: tuple
@@ -93,16 +100,30 @@ class Levels:
     fem_elements: tuple
     fem_substeps: tuple
     galerkin_band: float
+    agreement_band: float
+    agreement_why: str
 
 
 LEVELS = {
     True: Levels(galerkin=(25, 50), alpha_substeps=(8, 16), fem_elements=(128, 256),
-                 fem_substeps=(8, 16), galerkin_band=3e-5),
+                 fem_substeps=(8, 16), galerkin_band=3e-5, agreement_band=1e-4,
+                 agreement_why="Measured 4.0e-6 s at E = 256, dt/16 (its FE band 5.3e-5 s); "
+                               "band about 2x its FE band."),
     False: Levels(galerkin=(50, 100, 150), alpha_substeps=(16, 32, 64),
                   fem_elements=(128, 256, 512), fem_substeps=(16, 32, 64),
-                  galerkin_band=5e-7),
+                  galerkin_band=5e-7, agreement_band=2e-5,
+                  agreement_why="Measured 5.2e-6 s at E = 512, dt/64 (1.8e-4 s at dt); band "
+                                "about 4x."),
 }
-"""Quick (``True``, ~10 s of CPU) and full (``False``, ~75 s) levels."""
+"""Quick (``True``, ~10 s of CPU) and full (``False``, ~75 s) levels: the report's."""
+
+FINE_LEVELS = Levels(galerkin=(150, 200, 250), alpha_substeps=(128, 256, 512),
+                     fem_elements=(256, 512, 1024), fem_substeps=(128, 256, 512),
+                     galerkin_band=5e-7, agreement_band=TARGET,
+                     agreement_why="Issue 16's target (measured: 3.5e-7 s at E = 1024, "
+                                   "dt/512, against N = 250).")
+"""Levels that reach the target, for ``benchmarks/gap.py``: 23 minutes of CPU, most of it
+the FE road on 1024 elements at dt/512 (6 minutes) - beyond the report's 4-minute budget."""
 
 
 # --------------------------------------------------------------------------
@@ -201,22 +222,43 @@ class Measured:
     kink: float
 
 
-def _measure(levels, scenario, runner):
+def _measure(levels, scenario, runner, workers=1, progress=None):
     def family(runs):
         instants = {key: instants_of(runner(run)) for key, run in runs.items()}
         return instants, sum(runner.record(run).wall_seconds for run in runs.values())
 
     finest_n, finest_e, finest_s = (levels.galerkin[-1], levels.fem_elements[-1],
                                     levels.fem_substeps[-1])
-    galerkin, g_cpu = family({n: galerkin_run(scenario, n) for n in levels.galerkin})
-    centre, c_cpu = family({n: galerkin_run(scenario, n, "centre") for n in levels.galerkin})
-    alpha, a_cpu = family({s: alpha_run(scenario, finest_n, s) for s in levels.alpha_substeps})
-    fem_time, t_cpu = family({s: fem_run(scenario, finest_e, s) for s in levels.fem_substeps})
-    fem_mesh, m_cpu = family({e: fem_run(scenario, e, finest_s) for e in levels.fem_elements})
+    families = [{n: galerkin_run(scenario, n) for n in levels.galerkin},
+                {n: galerkin_run(scenario, n, "centre") for n in levels.galerkin},
+                {s: alpha_run(scenario, finest_n, s) for s in levels.alpha_substeps},
+                {s: fem_run(scenario, finest_e, s) for s in levels.fem_substeps},
+                {e: fem_run(scenario, e, finest_s) for e in levels.fem_elements}]
+    # the costliest first, so that the workers finish together
+    runner.prefetch(sorted((run for runs in families for run in runs.values()),
+                           key=_cost_rank, reverse=True), workers, progress)
+    (galerkin, g_cpu), (centre, c_cpu), (alpha, a_cpu), (fem_time, t_cpu), \
+        (fem_mesh, m_cpu) = (family(runs) for runs in families)
     cpu = {"galerkin_patch_mean": g_cpu, "galerkin_centre": c_cpu, "galerkin_alpha": a_cpu,
            "fem_time": t_cpu, "fem_mesh": m_cpu, "total": runner.wall_seconds}
     kink = scenario.profile.kink_times()[-1] + SHIFT
     return Measured(galerkin, centre, alpha, fem_time, fem_mesh, cpu, kink)
+
+
+def _cost_rank(run):
+    """Rough wall time of a run, s: orders the runs for the workers (the costliest first).
+
+    Measured on the shifted example: the FE road about 5e-4 s per element and
+    substep (270 s at E = 1024, dt/512), generalized-alpha on the complete
+    basis about 2.5e-6 s per N^2 and substep (29 s at N = 150, dt/512);
+    exact propagation is a fraction of a second.
+    """
+    substeps = run.option("substeps", 1)
+    if run.road == "fem":
+        return 5e-4 * run.option("elements") * substeps
+    if run.option("integrator") == "event-implicit":
+        return 2.5e-6 * run.option("modes") ** 2 * substeps
+    return 0.0
 
 
 @dataclass(frozen=True)
@@ -242,6 +284,21 @@ def last_change(family):
     """Finest minus next-finest level of ``{level: Instants}`` (ascending levels), s."""
     keys = sorted(family)
     return family[keys[-1]].located - family[keys[-2]].located
+
+
+def largest_change_beyond(family, cutoff):
+    """Largest ``|change|`` of the instants over the refinements of ``{N: Instants}`` that
+    end beyond ``N = cutoff``, s (0 if none does).
+
+    Beyond the patch-load cut-off the two tyre readings' modal weights
+    differ; below it both series move alike. The convergence in ``N`` is
+    not monotone (a refinement can move the instants less than the next
+    one), so the readings are compared on their largest change there, not
+    on the last one.
+    """
+    keys = sorted(family)
+    return max((float(np.abs(family[b].located - family[a].located).max())
+                for a, b in zip(keys, keys[1:]) if b > cutoff), default=0.0)
 
 
 def _galerkin_convergence(measured):
@@ -408,31 +465,33 @@ def _setup_section(levels, scenario):
 
 
 def _galerkin_section(levels, measured, galerkin, modes):
-    centre_change = last_change(measured.centre)
     rows = (_rows(measured.galerkin, "Galerkin exact, patch-mean", "N")
             + _rows(measured.centre, "Galerkin exact, centre", "N"))
     table = Table("gap_galerkin", "Complete sine basis, exact time: switch instants against N",
                   ["model", "level", "value", *INSTANT_COLUMNS], rows,
                   note="Paper's clock (the run's instants + 0.45 s).")
     worst = float(np.abs(galerkin.last_change).max())
-    centre_worst = float(np.abs(centre_change).max())
+    beyond = largest_change_beyond(measured.galerkin, modes.cutoff)
+    centre_beyond = largest_change_beyond(measured.centre, modes.cutoff)
     fine, coarse = levels.galerkin[-1], levels.galerkin[-2]
     text = (
         f"**The complete basis in N.** With the patch-mean reading the switch instants move "
         f"by at most {worst:.2g} s from N = {coarse} to {fine}; that last change is taken as "
-        "the basis's band (its convergence is not monotone below the patch-load cut-off, so "
-        "no order is fitted). With the paper's centre reading they move by "
-        f"{centre_worst:.2g} s over the same refinement "
-        f"({centre_worst / max(worst, 1e-300):.2g} times more): see the floor section.")
+        "the basis's band (its convergence is not monotone, so no order is fitted)."
+        + (f" Over the refinements that end beyond the patch-load cut-off (n = {modes.cutoff})"
+           f" the paper's centre reading moves them by up to {centre_beyond:.2g} s, "
+           f"{centre_beyond / max(beyond, 1e-300):.2g} times the patch-mean reading's "
+           f"{beyond:.2g} s: see the floor section." if fine > modes.cutoff else ""))
     checks = (
         Check(f"Galerkin exact, patch-mean: last change in N of the switch instants "
               f"(N = {coarse} to {fine})", worst, 0.0, levels.galerkin_band, "s",
               "Measured 1.5e-7 s from N = 100 to 150 (the modal weights of the patch-mean "
               "reading fall like the load's sinc beyond n = 2L/b_L = 120) and 9e-6 s from 25 "
               "to 50 (quick); band 3x."),
-        *((Check("Galerkin exact: last change in N with the centre reading over that with "
-                 "the patch-mean reading", centre_worst / worst, 2.0, math.inf, "",
-                 "Measured 3.7 from N = 100 to 150: beyond the patch-load cut-off "
+        *((Check("Galerkin exact: largest change in N beyond the patch-load cut-off, centre "
+                 "reading over patch-mean reading", centre_beyond / beyond, 2.0, math.inf, "",
+                 "Measured 3.7 (N = 100 to 150; 11 over N = 150 to 250, where the last "
+                 "refinement alone moves the centre reading less): beyond the cut-off "
                  "(n = 2L/b_L = 120) the patch-mean reading's modal weights fall with the "
                  "load's sinc, the centre reading's do not."),)
           if fine > modes.cutoff else ()),
@@ -557,8 +616,9 @@ def _agreement_section(levels, measured, galerkin, fem, time_errors):
         f"({', '.join(f'{b:.2g}' for b in band)} s); the contact-loss times by "
         f"{', '.join(f'{d:.2g}' for d in loss_gap)} s (right, left). At "
         f"{worst:.2g} s the gap is {worst / 1.8e-4:.2g} of the 1.8e-4 s at the output step, "
-        f"{'within' if worst <= TARGET else 'above'} the {TARGET:g} s target. It is the "
-        "time step's: the same integrator at the same step misses the exact Galerkin answer "
+        f"{'within' if worst <= TARGET else 'above'} the {TARGET:g} s target. "
+        + ("It is the time step's" if worst > TARGET else "The time step's share")
+        + ": the same integrator at the same step misses the exact Galerkin answer "
         f"by {', '.join(f'{d:.2g}' for d in alpha_finest)} s. With that error (measured at "
         "the same step on the Galerkin road, where exact time is available) taken off, the FE "
         f"road agrees with the exact Galerkin road to {corrected:.2g} s "
@@ -569,9 +629,7 @@ def _agreement_section(levels, measured, galerkin, fem, time_errors):
               "band", ratio, 0.0, 1.0, "",
               "The two converged answers agree within their uncertainty bands."),
         Check("FE minus Galerkin at the finest levels: largest switch-instant difference",
-              worst, 0.0, 2e-5 if levels.fem_substeps[-1] >= 64 else 1e-4, "s",
-              "Measured 5.2e-6 s at E = 512, dt/64 (1.8e-4 s at dt; quick, E = 256 at dt/16: "
-              "4.0e-6 s, its FE band 5.3e-5 s); band about 4x (quick: about 2x its band)."),
+              worst, 0.0, levels.agreement_band, "s", levels.agreement_why),
         Check("FE road with the integrator's error (measured on the Galerkin road at the "
               "same step) removed, minus the exact Galerkin road: largest instant difference",
               corrected, 0.0, 2.5e-6 if levels.fem_elements[-1] >= 512 else 2e-5, "s",
@@ -581,40 +639,60 @@ def _agreement_section(levels, measured, galerkin, fem, time_errors):
     )
     return Section(text=text, tables=(table,), checks=checks,
                    data={"gap_s": gap.tolist(), "band_s": band.tolist(),
+                         "galerkin_band_s": galerkin.band.tolist(),
+                         "fem_band_s": fem.band.tolist(),
                          "loss_gap_s": loss_gap.tolist(),
                          "time_corrected_gap_s": corrected_gap.tolist()})
 
 
-def _floor_section(levels, measured, galerkin, time_errors, modes):
-    centre_change = np.abs(last_change(measured.centre)).max()
+def _floor_section(levels, measured, galerkin, fem, time_errors, modes):
+    centre_beyond = largest_change_beyond(measured.centre, modes.cutoff)
     errors = np.abs(time_errors.errors).max(axis=1)
     order = time_errors.order if time_errors.order and time_errors.order > 0 else 2.0
     needed = (modes.finest_step * (TARGET / errors[-1]) ** (1.0 / order)
               if errors[-1] > TARGET else modes.finest_step)
     fem_cost = measured.cpu["fem_time"] / sum(levels.fem_substeps) * (
         levels.fem_substeps[-1] * modes.finest_step / needed)
-    text = (
-        f"**The floor.** Two things stop the agreement short of {TARGET:g} s. (1) Time: the "
-        "tyre reads the road under the patch, and each bump edge (a jump of the road slope, "
-        "so of the tyre damper's force) rings every beam mode, which the foundation damps "
-        "at only c_S/(2 rho h_B) = 12 1/s whatever its frequency; the switch instants see "
-        "that ringing up to the patch-load cut-off n = 2L/b_L = "
+    met = float(np.abs(fem.value - galerkin.value).max()) <= TARGET
+    ringing = (
+        "the tyre reads the road under the patch, and each bump edge (a jump of the road "
+        "slope, so of the tyre damper's force) rings every beam mode, which the foundation "
+        "damps at only c_S/(2 rho h_B) = 12 1/s whatever its frequency; the switch instants "
+        "see that ringing up to the patch-load cut-off n = 2L/b_L = "
         f"{modes.cutoff} ({modes.cutoff_omega:.3g} rad/s) and beyond (the sinc's side "
         f"lobes fall like 1/n). At the finest step {modes.finest_step:.3g} s, omega h is "
         f"{modes.cutoff_omega * modes.finest_step:.2g} at the cut-off, "
         f"{modes.galerkin_top * modes.finest_step:.2g} for the basis's top mode and "
-        f"{modes.fem_top * modes.finest_step:.3g} for the mesh's: generalized-alpha's error "
-        "falls at second order only once these are resolved, and until then erratically "
-        f"(fitted order {order:.2g} over dt/{levels.alpha_substeps[0]}-"
-        f"dt/{levels.alpha_substeps[-1]}). Reaching {TARGET:g} s at that order needs a step "
-        f"of ~{needed:.2g} s, ~{fem_cost:.3g} s of CPU for one run on the finest FE mesh - "
-        "beyond this study's budget; Richardson extrapolation does not help before the asymptotic range "
-        f"(it misses by {np.abs(time_errors.extrapolated_error).max():.2g} s on the Galerkin "
-        "road). (2) The paper's centre reading: the tyre reads the point deflection, whose "
+        f"{modes.fem_top * modes.finest_step:.3g} for the mesh's")
+    if met:
+        text = (
+            f"**What it takes.** (1) Time: {ringing}; there generalized-alpha misses the "
+            f"exact instants on the Galerkin road by {errors[-1]:.2g} s (fitted order "
+            f"{order:.2g} over dt/{levels.alpha_substeps[0]}-dt/{levels.alpha_substeps[-1]}), "
+            f"within the {TARGET:g} s target, at {measured.cpu['fem_time']:.3g} s of CPU for "
+            f"the FE road's time family on {levels.fem_elements[-1]} elements. (2) The mesh: "
+            f"its last refinement, to {levels.fem_elements[-1]} elements, moves the instants "
+            f"by {np.abs(fem.mesh_change).max():.2g} s. (3) The paper's centre reading")
+    else:
+        text = (
+            f"**The floor.** Two things stop the agreement short of {TARGET:g} s. (1) Time: "
+            f"{ringing}: generalized-alpha's error "
+            "falls at second order only once these are resolved, and until then erratically "
+            f"(fitted order {order:.2g} over dt/{levels.alpha_substeps[0]}-"
+            f"dt/{levels.alpha_substeps[-1]}). Reaching {TARGET:g} s at that order needs a step "
+            f"of ~{needed:.2g} s, ~{fem_cost:.3g} s of CPU for one run on the finest FE mesh - "
+            "beyond this study's budget (the finer levels of `python benchmarks/gap.py` run "
+            "it: `benchmarks/results/gap/`); Richardson extrapolation does not help before "
+            "the asymptotic range "
+            f"(it misses by {np.abs(time_errors.extrapolated_error).max():.2g} s on the "
+            "Galerkin road). (2) The paper's centre reading")
+    text += (
+        ": the tyre reads the point deflection, whose "
         "modal weights do not fall with n, so beyond the cut-off its modal series converges "
         "more slowly than the patch-mean reading's, whose weights fall with the load's sinc"
-        + (f" - the last refinement in N (to N = {levels.galerkin[-1]}) moves the instants by "
-           f"{centre_change:.2g} s against {np.abs(galerkin.last_change).max():.2g} s with "
+        + (f" - the refinements in N beyond the cut-off (to N = {levels.galerkin[-1]}) move "
+           f"the instants by up to {centre_beyond:.2g} s against "
+           f"{largest_change_beyond(measured.galerkin, modes.cutoff):.2g} s with "
            "the patch-mean reading, so a centre-reading reference at 1e-6 s needs N well "
            "beyond the cut-off, where the exact propagation's cost grows steeply (its "
            "substeps follow the largest eigenvalue)."
@@ -690,19 +768,52 @@ def _landing_check(measured):
         "round-off only."),))
 
 
+def readme_gap_text(report):
+    """The README's paragraph on the gap at :data:`FINE_LEVELS`, from ``benchmarks/gap.py``'s
+    ``report.json`` (or any report with the gap study)."""
+    data = report["studies"]["gap"]["data"]
+    levels = data["levels"]
+    worst = max(abs(d) for d in data["gap_s"])
+    loss = max(abs(d) for d in data["loss_gap_s"])
+    minutes = data["wall_seconds"]["total"] / 60
+    paragraph = (
+        "At finer levels (`python benchmarks/gap.py`, `benchmarks/results/gap/`; "
+        f"{minutes:.0f} minutes of CPU) the gap closes: with the FE road on "
+        f"{levels['fem_elements'][-1]} elements at dt/{levels['fem_substeps'][-1]} and the "
+        f"complete sine basis at N = {levels['galerkin'][-1]} with exact time (patch-mean "
+        f"reading), the switch instants differ by at most {worst:.2g} s and the contact-loss "
+        f"times by at most {loss:.2g} s (target {TARGET:g} s: "
+        f"{'met' if max(worst, loss) <= TARGET else 'not met'}); uncertainty bands: "
+        f"{max(data['galerkin_band_s']):.2g} s for the Galerkin road (its last change in N), "
+        f"{max(data['fem_band_s']):.2g} s for the FE road (its last change in time plus its "
+        "last change in the mesh).")
+    return textwrap.fill(paragraph, 100, break_on_hyphens=False, break_long_words=False)
+
+
 # --------------------------------------------------------------------------
 # the study
 # --------------------------------------------------------------------------
-def gap_study(quick=False):
-    """FE road against the exact Galerkin road, each converged; see the module docstring."""
+def gap_study(quick=False, levels=None, workers=1, progress=None):
+    """FE road against the exact Galerkin road, each converged; see the module docstring.
+
+    Parameters
+    ----------
+    quick : bool
+        The quick report's levels (else the full report's), :data:`LEVELS`.
+    levels : Levels, optional
+        Other levels instead (e.g. :data:`FINE_LEVELS`, ``benchmarks/gap.py``).
+    workers : int
+        Processes that simulate the runs (:meth:`~verification.runs.Runner.prefetch`).
+    progress : callable, optional
+        ``progress(done, total, run, seconds)`` after each run (as for ``prefetch``).
+    """
     with single_threaded_blas():
-        return _study(bool(quick))
+        return _study(LEVELS[bool(quick)] if levels is None else levels, workers, progress)
 
 
-def _study(quick):
-    levels = LEVELS[quick]
+def _study(levels, workers=1, progress=None):
     scenario = shifted_scenario()
-    measured = _measure(levels, scenario, Runner())
+    measured = _measure(levels, scenario, Runner(), workers, progress)
     galerkin = _galerkin_convergence(measured)
     time_errors = _time_errors(measured, scenario.run.time_step)
     fem = _fem_convergence(measured)
@@ -715,7 +826,7 @@ def _study(quick):
                      {e: fem_road(scenario, e).description["largest_element"]
                       for e in levels.fem_elements}),
         _agreement_section(levels, measured, galerkin, fem, time_errors),
-        _floor_section(levels, measured, galerkin, time_errors, modes),
+        _floor_section(levels, measured, galerkin, fem, time_errors, modes),
         _landing_check(measured),
         _figure_section(levels, measured, time_errors, fem, scenario),
         _data_section(levels, measured, modes),
