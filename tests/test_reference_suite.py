@@ -54,14 +54,52 @@ def test_committed_suite_has_every_case_and_stays_small():
 
 
 def test_verify_rebuilds_the_paper_case_bit_identically():
-    """The exact integrator is deterministic: same inputs, same bytes, same hash."""
+    """The exact integrator is deterministic: same inputs and libraries, same bytes, same
+    hash (other numpy, scipy or BLAS builds: within the tolerances)."""
     (outcome,) = verify_suite(names=["paper"])
-    assert outcome["hash_equal"] and outcome["within_tolerance"] and outcome["passed"]
+    assert outcome["within_tolerance"] and outcome["passed"]
+    if outcome["same_numerics"]:
+        assert outcome["hash_equal"]
 
 
 def test_cli_verify_one_case(capsys):
     status, out, _ = cli(capsys, "reference", "verify", "--case", "rigid-road", "--quiet")
-    assert status == 0 and "rigid-road" in out and "hash equal" in out
+    assert status == 0 and "rigid-road" in out and "within tolerance" in out
+    if verify_suite(names=["rigid-road"])[0]["same_numerics"]:
+        assert "hash equal" in out
+
+
+def test_verify_requires_the_same_bits_only_from_the_same_numerics(tmp_path):
+    """A changed hash fails under the libraries that built the case and passes (within
+    the tolerances) under others - a newer scipy's expm differs in the last bits."""
+    from verification.reference_suite import numerics_record
+
+    case = tmp_path / "rigid-road"
+    shutil.copytree(DEFAULT_DIRECTORY / "rigid-road", case)
+    metadata = json.loads((case / "case.json").read_text())
+    metadata["content_hash"] = "0" * 64
+    metadata["numerics"] = numerics_record()
+    (case / "case.json").write_text(json.dumps(metadata))
+    (outcome,) = verify_suite(tmp_path, names=["rigid-road"])
+    assert outcome["same_numerics"] and not outcome["hash_equal"]
+    assert outcome["within_tolerance"] and not outcome["passed"]
+    metadata["numerics"] = dict(metadata["numerics"], scipy="0.0.0")
+    (case / "case.json").write_text(json.dumps(metadata))
+    (outcome,) = verify_suite(tmp_path, names=["rigid-road"])
+    assert not outcome["same_numerics"] and outcome["passed"]
+
+
+def test_a_roll_zero_by_symmetry_has_a_tolerance_on_the_bounce_scale():
+    """The full-width bump rolls neither body (round-off only); its roll tolerance is the
+    round-off floor of the bounce over the half-track, not of the round-off itself."""
+    from verification.reference_suite import ROUNDOFF_FLOOR
+
+    case = load_case("full-width-bump")
+    half_track = CASES["full-width-bump"].scenario().vehicle.wheel_half_track
+    for roll, bounce in (("body_roll_rad", "body_bounce_m"), ("axle_roll_rad", "axle_bounce_m")):
+        assert np.max(np.abs(case.histories[roll])) < 1e-15
+        expected = ROUNDOFF_FLOOR * np.max(np.abs(case.histories[bounce])) / half_track
+        assert case.tolerances["histories"][roll]["floor"] == pytest.approx(expected, rel=1e-6)
 
 
 def test_build_writes_the_set_as_a_unit_and_keeps_other_cases(tmp_path):

@@ -44,7 +44,12 @@ SAFETY_FACTOR = 3.0
 """Multiplies the measured uncertainty (as the three of a two-grid GCI)."""
 
 ROUNDOFF_FLOOR = 1e-9
-"""Round-off floor of a tolerance, relative to the quantity's largest magnitude."""
+"""Round-off floor of a tolerance, relative to the quantity's magnitude scale
+(:func:`magnitude_scale`)."""
+
+ROLL_BOUNCE = {"body_roll_rad": "body_bounce_m", "axle_roll_rad": "axle_bounce_m"}
+"""Each roll and the bounce of the same body, whose scale over the wheel half-track is a
+roll scale too (:func:`magnitude_scale`)."""
 
 OUTPUT_SPACING = 2e-3
 """Spacing of the stored reference histories, s (every 20th output sample)."""
@@ -149,6 +154,40 @@ def _uncertainties(case, reference):
     return by_label
 
 
+def magnitude_scale(name, histories, vehicle):
+    """The magnitude the round-off floor of history ``name`` is relative to.
+
+    Its largest magnitude; for a roll, at least its body's largest bounce over
+    the wheel half-track (rad). A roll that is zero by symmetry (a bump the
+    full width of the road) is round-off itself: relative to its own
+    magnitude, its tolerance would be round-off of round-off (7e-17 rad,
+    beside 1.5e-5 m for the bounce), which another BLAS or another
+    implementation's solver cannot meet.
+    """
+    scale = float(np.max(np.abs(histories[name])))
+    if name in ROLL_BOUNCE:
+        bounce = float(np.max(np.abs(histories[ROLL_BOUNCE[name]])))
+        scale = max(scale, bounce / vehicle.wheel_half_track)
+    return scale
+
+
+def numerics_record():
+    """The libraries the numbers depend on to the last bit: numpy, scipy, their BLAS
+    builds and the processor architecture. A rebuilt case is bit-identical to the
+    committed one only under the same (a newer scipy's ``expm`` differs in the last
+    bits); within tolerance under any."""
+    import platform
+
+    import scipy
+    import scipy.linalg  # noqa: F401 - loads scipy's own BLAS, so that it is listed
+    from threadpoolctl import threadpool_info
+
+    blas = sorted({f"{info.get('internal_api')} {info.get('version')}"
+                   for info in threadpool_info() if info.get("user_api") == "blas"})
+    return {"numpy": np.__version__, "scipy": scipy.__version__, "blas": blas,
+            "machine": platform.machine()}
+
+
 def case_tolerances(case, reference):
     """Tolerances of every quantity of ``case`` (see the module docstring)."""
     histories = _histories(reference)
@@ -156,7 +195,7 @@ def case_tolerances(case, reference):
     history_tolerances = {}
     for name, unit in QUANTITIES.items():
         uncertainty = max(entry["histories"][name] for entry in measured.values())
-        floor = ROUNDOFF_FLOOR * float(np.max(np.abs(histories[name])))
+        floor = ROUNDOFF_FLOOR * magnitude_scale(name, histories, reference.scenario.vehicle)
         history_tolerances[name] = {"tolerance": SAFETY_FACTOR * uncertainty + floor,
                                     "uncertainty": uncertainty, "floor": floor, "unit": unit}
     switch_tolerances = []
@@ -255,6 +294,7 @@ def case_metadata(case, files, reference):
         "suite_version": SUITE_VERSION, "case": case.name, "title": case.title,
         "description": case.description, "target": case.target,
         "software": {"name": "halfcar", "version": __version__, "git_revision": git_revision()},
+        "numerics": numerics_record(),
         "reference": {"integrator": reference.integrator, "road": reference.road.describe(),
                       "output_spacing_s": OUTPUT_SPACING},
         "files": {name: hashlib.sha256(files[name].encode()).hexdigest() for name in CASE_FILES},
@@ -323,12 +363,16 @@ def verify_suite(directory=DEFAULT_DIRECTORY, names=None, progress=None):
     -------
     list of dict
         Per case: ``case``, ``hash_equal`` (bit-identical data files),
+        ``same_numerics`` (rebuilt with the libraries that built it,
+        :func:`numerics_record`: then the hash must be equal too),
         ``within_tolerance`` (every rebuilt history, switch instant and
-        contact-loss time within the committed tolerance) and ``passed``.
+        contact-loss time within the committed tolerance) and ``passed``
+        (within tolerance, and hash-equal under the same numerics).
     """
     from .reference_compare import compare_case, load_case
 
     names = _check_names(names)
+    numerics = numerics_record()
     outcomes = []
     for name in names:
         committed = load_case(Path(directory) / name)
@@ -338,9 +382,12 @@ def verify_suite(directory=DEFAULT_DIRECTORY, names=None, progress=None):
         comparison = compare_case(committed, history=reference.history_columns(),
                                   events=_events(reference))
         hash_equal = content_hash(files) == committed.metadata["content_hash"]
+        same_numerics = committed.metadata.get("numerics") == numerics
         outcomes.append({"case": name, "hash_equal": hash_equal,
+                         "same_numerics": same_numerics,
                          "within_tolerance": comparison.passed,
-                         "passed": comparison.passed, "comparison": comparison})
+                         "passed": comparison.passed and (hash_equal or not same_numerics),
+                         "comparison": comparison})
     return outcomes
 
 
@@ -390,8 +437,11 @@ sample there is the right limit. `halfcar compare` leaves the kink instants out 
 history and peak comparisons, since an implementation may legitimately store either limit.
 * `tolerances.json` - the tolerance of every quantity and how it was derived.
 * `case.json` - the case, the software version and git revision that built it, the
-  reference integrator's settings, the SHA-256 of each data file and `content_hash`
-  (SHA-256 over the data files' names and bytes in the order above).
+  libraries its numbers depend on to the last bit (`numerics`: numpy, scipy, their BLAS,
+  the processor architecture), the reference integrator's settings, the SHA-256 of each
+  data file and `content_hash` (SHA-256 over the data files' names and bytes in the order
+  above). `halfcar reference verify` rebuilds a case bit-identically under the same
+  `numerics`, and within its tolerances under any.
 
 ## Sign conventions and wheel indexing
 
