@@ -7,7 +7,7 @@ the exact Galerkin road's. This runs the same study at
 :data:`~verification.study_gap.FINE_LEVELS` - the complete basis to N = 250,
 generalized-alpha to dt/512 on the Galerkin road and on the FE road, the FE
 mesh to 1024 elements - which the report's 4-minute budget cannot hold
-(23 minutes of CPU; 12 minutes with two workers on this 2-core machine).
+(13 minutes of CPU; under 7 minutes with two workers on this 2-core machine).
 
 Writes the study as a report of its own (markdown, ``report.json``, CSV,
 figure, manifest; atomically, like ``halfcar report``) to DIR (default

@@ -122,8 +122,9 @@ FINE_LEVELS = Levels(galerkin=(150, 200, 250), alpha_substeps=(128, 256, 512),
                      galerkin_band=5e-7, agreement_band=TARGET,
                      agreement_why="Issue 16's target (measured: 3.5e-7 s at E = 1024, "
                                    "dt/512, against N = 250).")
-"""Levels that reach the target, for ``benchmarks/gap.py``: 23 minutes of CPU, most of it
-the FE road on 1024 elements at dt/512 (6 minutes) - beyond the report's 4-minute budget."""
+"""Levels that reach the target, for ``benchmarks/gap.py``: 13 minutes of CPU on an idle
+machine, most of it the FE road on 1024 elements at dt/512 (5 minutes) - beyond the report's
+4-minute budget."""
 
 
 # --------------------------------------------------------------------------
