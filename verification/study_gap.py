@@ -42,6 +42,7 @@ import textwrap
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.sparse.linalg import eigsh
 
 from galerkin.road_models.sine import galerkin_road
 from galerkin.scenario import paper_scenario
@@ -424,11 +425,11 @@ def _modes(levels, scenario):
 
     galerkin = galerkin_road(scenario, levels.galerkin[-1], "full")
     fem = fem_road(scenario, levels.fem_elements[-1])
-    from scipy.sparse.linalg import eigsh
-
-    # largest generalised eigenvalue of the FE road alone (K w = omega^2 M w)
+    # largest generalised eigenvalue of the FE road alone (K w = omega^2 M w); a fixed
+    # start vector: ARPACK's default is random, drawn from a state that earlier calls
+    # in the process move, so the last digits depended on what ran before
     top = float(eigsh(fem.stiffness.tocsc(), k=1, M=fem.mass.tocsc(), which="LM",
-                      return_eigenvectors=False, tol=1e-6)[0])
+                      v0=np.ones(fem.size), return_eigenvectors=False, tol=1e-6)[0])
     galerkin_top = float(np.sqrt(np.max(np.diag(galerkin.stiffness) / np.diag(galerkin.mass))))
     return Modes(cutoff, omega(cutoff), galerkin_top, math.sqrt(top),
                  scenario.run.time_step / levels.fem_substeps[-1])
