@@ -44,7 +44,8 @@ def _progress(done, total, run, seconds):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--workers", type=int, default=2, help="processes for the runs")
-    parser.add_argument("--out", default="benchmarks/results/gap", help="output directory")
+    parser.add_argument("--out", default=str(Path(__file__).parent / "results" / "gap"),
+                        help="output directory")
     parser.add_argument("--readme", action="store_true",
                         help="print the README's sentence from the results in --out")
     arguments = parser.parse_args(argv)
