@@ -49,6 +49,8 @@ def main(argv=None):
     parser.add_argument("--readme", action="store_true",
                         help="print the README's sentence from the results in --out")
     arguments = parser.parse_args(argv)
+    if arguments.workers < 1:
+        parser.error(f"--workers: {arguments.workers} is not allowed (1 or more processes)")
     if arguments.readme:
         print(readme_gap_text(json.loads((Path(arguments.out) / "report.json").read_text())))
         return
