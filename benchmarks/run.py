@@ -8,8 +8,8 @@ Prints, in one run on this machine (one core: BLAS limited to one thread):
    integrator with full output and with ``record="summary"``, scipy's
    solve_ivp (DOP853, rtol 1e-10, atol 1e-12, terminal events with restarts,
    every output recorded; with restarts at the kinks too, the accuracy
-   reference, and at events only, the form issue 16's 100x was measured
-   against), the paper's fixed-step procedure at dt = 1e-4 s
+   reference, and at events only, the form of the baseline issue 16's 100x
+   was set against), the paper's fixed-step procedure at dt = 1e-4 s
    and one bare write of the output's bytes - medians, the ratios, the output
    cost and how far solve_ivp's switch instants are from the event
    integrator's (targets: :data:`verification.benchmark.PAPER_EXAMPLE_TARGETS`);

@@ -86,9 +86,9 @@ def test_side_by_side_agrees_with_solve_ivp_and_counts_the_output():
     assert data["switch_count"] == 4
     # solve_ivp's own error at rtol 1e-10 (5e-13 s on the full example): the target
     assert data["switch_agreement_s"] <= 1e-12
-    # without restarts at the kinks solve_ivp finds the same switches 1.1e-12 s off (its
-    # floor: the same at rtol 1e-12); 5e-12 s is four times that and an eighth of its
-    # error at rtol 1e-8 (4e-11 s)
+    # without restarts at the kinks solve_ivp finds the same switches 1.2e-12 s off at
+    # rtol 1e-10 (4e-15 s at rtol 1e-12: its own error); 5e-12 s is four times that and
+    # an eighth of its error at rtol 1e-8 (4e-11 s)
     assert data["events_only_switch_agreement_s"] <= 5e-12
     assert data["ratio_solve_ivp_events_only"] == pytest.approx(
         data["median_s"]["solve_ivp_dop853_events_only"] / data["median_s"]["event_full"])

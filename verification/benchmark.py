@@ -153,8 +153,8 @@ def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
     kinks, recording every output (:func:`~verification.references.solve_ivp_reference`),
     one write of the full output's bytes into fresh memory (:func:`write_once`),
     with ``events_only`` the same ``solve_ivp`` without the restarts at the
-    kinks (``restart_at_kinks=False``: the form issue 16's 100x target was
-    measured against, ``"solve_ivp_dop853_events_only"``) and, with
+    kinks (``restart_at_kinks=False``: the form of the baseline issue 16's
+    100x target was set against, ``"solve_ivp_dop853_events_only"``) and, with
     ``paper_procedure``, ``simulate(scenario, integrator="paper")``.
     Each is called once before the rounds (imports, caches).
 
@@ -175,7 +175,7 @@ def paper_example_side_by_side(scenario=None, repeat=7, paper_procedure=False,
         and measure how far its switch instants are from the event
         integrator's: whether the difference at rtol 1e-10 is ``solve_ivp``'s.
     events_only : bool
-        Also time ``solve_ivp`` with restarts at events only (about 1 s a run).
+        Also time ``solve_ivp`` with restarts at events only (about 0.5 s a run).
 
     Returns
     -------
@@ -622,8 +622,8 @@ def readme_speed_text(example, cost):
          median["event_summary_warm"], summary_switches),
         ("`solve_ivp` DOP853, rtol 1e-10, atol 1e-12, events, restarts at kinks, every output "
          "recorded", ivp, f"{example['switch_agreement_s']:.1e} s"),
-        ("the same `solve_ivp`, restarts at events only (the form the 100x target was "
-         "measured against)", median["solve_ivp_dop853_events_only"],
+        ("the same `solve_ivp`, restarts at events only (the form of the baseline the 100x "
+         "target was set against)", median["solve_ivp_dop853_events_only"],
          f"{example['events_only_switch_agreement_s']:.1e} s"),
         ("the paper's procedure, dt = 1e-4 s", median["paper_procedure"],
          f"contact-loss times {example['paper_procedure_error_s']:.1e} s off"),
@@ -645,7 +645,7 @@ def readme_speed_text(example, cost):
         f"{targets['ratio_solve_ivp']:g}x `solve_ivp` "
         f"({_verdict(example['ratio_solve_ivp'] >= targets['ratio_solve_ivp'])}: "
         f"{example['ratio_solve_ivp']:.1f}x; against `solve_ivp` with restarts at events "
-        f"only, the form the target was measured against, "
+        f"only, the form of the baseline the target was set against, "
         f"{example['ratio_solve_ivp_events_only']:.1f}x from scratch and "
         f"{example['ratio_solve_ivp_events_only_warm']:.1f}x with the set-up shared), "
         "switch instants within "

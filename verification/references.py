@@ -34,6 +34,7 @@ A generic solver on the solver's assembled system
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -291,17 +292,28 @@ class _RoadPiece:
 
 
 class _WholeRoad:
-    """The road read afresh at every instant (:meth:`~galerkin.road_profile.RoadProfile.
-    polynomial`), kinks and all: what a ``solve_ivp`` run without restarts at
-    the kinks sees (its step control meets each kink as a jump of the slope)."""
+    """The whole road, kinks and all: what a ``solve_ivp`` run without restarts
+    at the kinks sees (its step control meets each kink as a jump of the slope).
 
-    def __init__(self, profile):
+    Each instant is read from the :class:`_RoadPiece` it falls in, found by
+    bisecting the kink times (right limits at a kink): as cheap as one piece
+    (3 us a reading; ``profile.polynomial(t)`` at every reading took 17 us,
+    which made such a run two and a half times slower for no reason of its
+    method).
+    """
+
+    def __init__(self, profile, end):
         self.profile = profile
+        self.kinks = [t for t in profile.kink_times() if 0.0 < t <= end]
+        self.pieces = {}
 
     def height_and_rate(self, t):
         """``(r_j, r_j')`` under both wheels at ``t`` (right limits at a kink), m and m/s."""
-        taylor = self.profile.polynomial(float(t))
-        return taylor[:, 0], taylor[:, 1]
+        index = bisect.bisect_right(self.kinks, t)
+        if index not in self.pieces:
+            start = 0.0 if index == 0 else self.kinks[index - 1]
+            self.pieces[index] = _RoadPiece(self.profile, start)
+        return self.pieces[index].height_and_rate(t)
 
 
 class _FirstOrderSystem:
@@ -499,14 +511,15 @@ def solve_ivp_reference(scenario, road="galerkin", method="DOP853", rtol=1e-10, 
         switches nor the final state.
     restart_at_kinks : bool
         ``True`` (default): as above. ``False``: one ``solve_ivp`` call per
-        contact state over the whole run, the road read at every instant,
-        restarts only at events - the form one writes first, and the form
-        issue 16's speed target was measured against. Its step control meets
-        every kink as a jump of the slope (rejected steps: about 2.5 times
-        the cost on the paper's example), and a switch that falls at a kink,
-        where the verifying value jumps rather than crosses zero, is located
-        only as well as the event root-finder meets a jump. For timing, not
-        as the accuracy reference.
+        contact state over the whole run, restarts only at events - the
+        form one writes first, and the form issue 16's speed target was
+        measured against. Its step control meets every kink as a jump of
+        the slope, and a switch that falls at a kink, where the verifying
+        value jumps rather than crosses zero, is located only as well as
+        the event root-finder meets a jump (the paper's example has no such
+        switch: its instants agree with the kink-restarted run's to about
+        1e-12 s at rtol 1e-10). For comparison, not as the accuracy
+        reference.
 
     Returns
     -------
@@ -540,7 +553,7 @@ def solve_ivp_reference(scenario, road="galerkin", method="DOP853", rtol=1e-10, 
         if separation:
             contact = run.settle_at(0.0, x, contact)
         x, contact = run.integrate_piece(0.0, end, x, contact,
-                                         _WholeRoad(scenario.profile))
+                                         _WholeRoad(scenario.profile, end))
     intervals = separation_intervals(run.switches, (1, 1), end)
     loss = [sum(b - a for a, b in wheel) for wheel in intervals]
     return IvpReference(switches=run.switches, separation_intervals=intervals,

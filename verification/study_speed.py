@@ -106,7 +106,7 @@ def side_by_side_section(quick):
               "solve_ivp_dop853": "solve_ivp DOP853, rtol 1e-10, atol 1e-12, events, "
                                   "restarts at kinks, every output recorded",
               "solve_ivp_dop853_events_only": "the same solve_ivp, restarts at events only "
-                                              "(the issue's baseline form)",
+                                              "(the form of the issue's baseline)",
               "output_write": f"one write of the full output's {megabytes:.1f} MB into fresh "
                               "memory"}
     rows = [[labels[key], 1e3 * median[key], 1e3 * best[key],
@@ -134,12 +134,13 @@ def side_by_side_section(quick):
         + (f"; at rtol {data['tighter_rtol']:g} `solve_ivp` comes to "
            f"{data['tighter_switch_agreement_s']:.1e} s of them, so the difference at rtol "
            "1e-10 is `solve_ivp`'s own error" if "tighter_rtol" in data else "")
-        + (f". Without the restarts at the kinks (events only, the form the issue's 100x was "
-           f"measured against), `solve_ivp` takes {1e3 * median['solve_ivp_dop853_events_only']:.0f}"
-           f" ms, {data['ratio_solve_ivp_events_only']:.1f} times the full run from scratch and "
-           f"{data['ratio_solve_ivp_events_only_warm']:.1f} times it with the set-up shared, "
-           "its step control meeting every kink as a jump of the slope; its switch instants "
-           f"agree to {data['events_only_switch_agreement_s']:.1e} s"
+        + (f". Without the restarts at the kinks (events only, the form of the issue's "
+           "baseline), `solve_ivp` takes "
+           f"{1e3 * median['solve_ivp_dop853_events_only']:.0f} ms, "
+           f"{data['ratio_solve_ivp_events_only']:.1f} times the full run from scratch and "
+           f"{data['ratio_solve_ivp_events_only_warm']:.1f} times it with the set-up shared: "
+           "its step control meets every kink as a jump of the slope, at little cost; its "
+           f"switch instants agree to {data['events_only_switch_agreement_s']:.1e} s"
            if "ratio_solve_ivp_events_only" in data else "")
         + f". What bounds the remaining time: the summary run (the same propagation, contact "
         f"detection and switch location, no histories) takes {1e3 * median['event_summary']:.1f} "
