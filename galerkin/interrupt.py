@@ -210,7 +210,7 @@ def _relay(descriptor, table):
         elif kind == "value":
             return kind, payload
         else:
-            return "error", _rebuilt(*payload)
+            return "error", rebuilt_exception(payload)
 
 
 def _kill(pid):
@@ -252,8 +252,16 @@ def _death(status):
                         "without a result")
 
 
-def _rebuilt(exception_class, args, state, text):
-    """The child's exception: its class, ``args`` and attributes, its traceback as a note."""
+def rebuilt_exception(payload):
+    """The exception :func:`exception_payload` describes (from another process): its
+    class, ``args`` and attributes, and its traceback there as a note.
+
+    Rebuilt without calling ``__init__``, so that an exception whose
+    constructor takes other arguments than its ``args`` (e.g.
+    :class:`~galerkin.errors.ParameterError`) comes back as itself, which
+    plain pickling cannot do.
+    """
+    exception_class, args, state, text = payload
     error = exception_class.__new__(exception_class, *args)
     error.args = args
     error.__dict__.update(state)
@@ -313,7 +321,7 @@ class _RelayedStream(io.TextIOBase):
         return getattr(self._original, "encoding", "utf-8")
 
 
-def _exception_payload(error):
+def exception_payload(error):
     """``(class, args, attributes, traceback text)``, every part picklable."""
     text = "".join(traceback.format_exception(error))
 
@@ -367,16 +375,17 @@ def _child(descriptor, parent, table, function, args, kwargs):
         try:
             value = function(*args, **kwargs)
         except BaseException as error:  # noqa: BLE001 - everything goes to the parent
-            channel.send("error", _exception_payload(error))
+            channel.send("error", exception_payload(error))
         else:
             try:
                 channel.send("value", value)
             except (pickle.PicklingError, TypeError, AttributeError) as error:
-                channel.send("error", _exception_payload(error))
+                channel.send("error", exception_payload(error))
     except BaseException:  # noqa: BLE001 - the pipe broke: the parent is gone
         status = 1
     finally:
         os._exit(status)
 
 
-__all__ = ["call_interruptibly", "forking_available", "IN_PROCESS_VARIABLE"]
+__all__ = ["call_interruptibly", "forking_available", "IN_PROCESS_VARIABLE",
+           "exception_payload", "rebuilt_exception"]

@@ -49,3 +49,43 @@ def test_prefetch_refuses_a_bad_worker_count(workers):
 def test_prefetch_refuses_what_is_not_a_run():
     with pytest.raises(ParameterError, match="run"):
         Runner().prefetch([object()], workers=2)
+
+
+def test_a_failing_run_keeps_what_finished_and_raises_its_own_error():
+    """The error comes back as itself (a ParameterError, whose constructor plain
+    pickling cannot call) without waiting for the queue; what finished is kept."""
+    import time
+
+    slow = [Run.of(SHORT.replace(duration=10.0), modes=modes, basis="full",
+                   full_history=False) for modes in (120, 121, 122, 123)]
+    bad = Run.of(SHORT, modes=5, basis="odd", integrator="no-such-integrator")
+    runner, reported = Runner(), []
+    started = time.perf_counter()
+    with pytest.raises(ParameterError) as caught:
+        runner.prefetch(_runs() + [bad] + slow, workers=2,
+                        progress=lambda done, total, run, seconds: reported.append(run))
+    elapsed = time.perf_counter() - started
+    assert caught.value.name == "integrator"
+    assert "child process" in "".join(getattr(caught.value, "__notes__", []))
+    # kept: exactly the runs that finished, in the order given
+    assert [record.run for record in runner.records] == \
+        [run for run in _runs() + slow if run in reported]
+    # not waited for: the four slow runs would take two slow runs' time on two workers
+    one_slow = Runner().record(slow[0]).wall_seconds
+    assert elapsed < one_slow
+
+
+def test_with_another_thread_running_prefetch_simulates_here():
+    import os
+    import threading
+
+    release = threading.Event()
+    other = threading.Thread(target=release.wait, daemon=True)
+    other.start()
+    try:
+        runner = Runner(keep=lambda result: os.getpid())
+        runner.prefetch(_runs(), workers=2)
+    finally:
+        release.set()
+        other.join()
+    assert {record.result for record in runner.records} == {os.getpid()}

@@ -18,11 +18,15 @@ True
 
 from __future__ import annotations
 
+import multiprocessing
+import sys
+import threading
 import time
 from dataclasses import dataclass
 
 from galerkin import simulate
 from galerkin.errors import ParameterError
+from galerkin.interrupt import exception_payload, rebuilt_exception
 from galerkin.scenario import Scenario
 
 
@@ -148,7 +152,15 @@ class Runner:
         For studies whose runs take minutes each: afterwards calling the
         runner with any of ``runs`` returns at once. Records are kept in the
         order of ``runs``; each run's wall time is measured in its worker.
-        With ``workers=1`` the runs are simulated here, one after another.
+        With ``workers=1``, or while other threads run in this process (a
+        fork copies only the calling thread, and a lock another one holds
+        would stay held in the workers), the runs are simulated here, one
+        after another.
+
+        A run that raises stops the rest: the runs finished by then are
+        kept, the workers are killed, and its exception is raised here as
+        itself (a :class:`~galerkin.errors.ParameterError` stays one).
+        Ctrl-C does the same.
 
         Parameters
         ----------
@@ -171,30 +183,31 @@ class Runner:
                 raise ParameterError("run", run, "a verification.runs.Run")
             if run not in self._records and run not in pending:
                 pending.append(run)
-        if workers == 1 or len(pending) < 2:
+        if workers == 1 or len(pending) < 2 or threading.active_count() > 1:
             for done, run in enumerate(pending, 1):
                 record = self.record(run)
                 if progress is not None:
                     progress(done, len(pending), run, record.wall_seconds)
             return
-        import multiprocessing
-        import sys
-        from concurrent.futures import ProcessPoolExecutor, as_completed
-
         context = multiprocessing.get_context("fork" if sys.platform == "linux" else "spawn")
         finished = {}
-        with ProcessPoolExecutor(max_workers=min(workers, len(pending)),
-                                 mp_context=context) as pool:
-            futures = {pool.submit(_simulate_timed, run): run for run in pending}
-            for future in as_completed(futures):
-                run = futures[future]
-                finished[run] = future.result()
-                if progress is not None:
-                    progress(len(finished), len(pending), run, finished[run][1])
-        for run in pending:  # in the order given
-            result, seconds = finished[run]
-            kept = result if self._keep is None else self._keep(result)
-            self._records[run] = RunRecord(run, kept, seconds)
+        try:
+            # leaving the block terminates the pool: on an error or Ctrl-C the
+            # workers are killed, not waited for
+            with context.Pool(processes=min(workers, len(pending))) as pool:
+                for index, outcome, value, seconds in pool.imap_unordered(
+                        _simulate_timed, list(enumerate(pending))):
+                    if outcome == "error":
+                        raise rebuilt_exception(value)
+                    run = pending[index]
+                    kept = value if self._keep is None else self._keep(value)
+                    finished[run] = RunRecord(run, kept, seconds)
+                    if progress is not None:
+                        progress(len(finished), len(pending), run, seconds)
+        finally:
+            for run in pending:  # what finished, in the order given
+                if run in finished:
+                    self._records[run] = finished[run]
 
     @property
     def records(self):
@@ -207,8 +220,15 @@ class Runner:
         return sum(record.wall_seconds for record in self._records.values())
 
 
-def _simulate_timed(run):
-    """``(run.simulate(), wall seconds)``: the work of one :meth:`Runner.prefetch` worker."""
+def _simulate_timed(task):
+    """One :meth:`Runner.prefetch` worker's run: ``task = (index, run)`` ->
+    ``(index, "result", result, wall seconds)``, or ``(index, "error", payload, s)``
+    with the exception as :func:`~galerkin.interrupt.exception_payload` describes it
+    (plain pickling cannot rebuild the project's errors)."""
+    index, run = task
     started = time.perf_counter()
-    result = run.simulate()
-    return result, time.perf_counter() - started
+    try:
+        result = run.simulate()
+    except BaseException as error:  # noqa: BLE001 - sent back whole, raised in the parent
+        return index, "error", exception_payload(error), time.perf_counter() - started
+    return index, "result", result, time.perf_counter() - started
