@@ -429,8 +429,10 @@ def _reference_verify(arguments):
     outcomes = verify_suite(arguments.directory or DEFAULT_DIRECTORY, arguments.cases,
                             progress=progress)
     for outcome in outcomes:
-        hash_text = ("equal" if outcome["hash_equal"] else "differs" if outcome["same_numerics"]
-                     else "differs (other numerical libraries than the build's)")
+        hash_text = ("equal" if outcome["hash_equal"] else
+                     "differs under the build's numerical libraries, where it must be equal"
+                     if outcome["same_numerics"]
+                     else "differs (other numerical libraries than the build's: allowed)")
         print(f"{outcome['case']:20s} {'pass' if outcome['passed'] else 'FAIL'}  "
               f"hash {hash_text}; "
               f"{'within' if outcome['within_tolerance'] else 'OUTSIDE'} tolerance")

@@ -161,8 +161,8 @@ def magnitude_scale(name, histories, vehicle):
     the wheel half-track (rad). A roll that is zero by symmetry (a bump the
     full width of the road) is round-off itself: relative to its own
     magnitude, its tolerance would be round-off of round-off (7e-17 rad,
-    beside 1.5e-5 m for the bounce), which another BLAS or another
-    implementation's solver cannot meet.
+    where the bounce's tolerance is 1.5e-5 m), which another BLAS or
+    another implementation's solver cannot meet.
     """
     scale = float(np.max(np.abs(histories[name])))
     if name in ROLL_BOUNCE:
@@ -172,20 +172,22 @@ def magnitude_scale(name, histories, vehicle):
 
 
 def numerics_record():
-    """The libraries the numbers depend on to the last bit: numpy, scipy, their BLAS
-    builds and the processor architecture. A rebuilt case is bit-identical to the
-    committed one only under the same (a newer scipy's ``expm`` differs in the last
-    bits); within tolerance under any."""
+    """What the numbers depend on to the last bit: numpy, scipy, their BLAS builds and
+    the kernels these chose for this processor, the processor architecture and Python
+    (3.12's built-in ``sum`` of floats is compensated). A rebuilt case is bit-identical
+    to the committed one only under the same (a newer scipy's ``expm`` differs in the
+    last bits); within tolerance under any."""
     import platform
 
     import scipy
     import scipy.linalg  # noqa: F401 - loads scipy's own BLAS, so that it is listed
     from threadpoolctl import threadpool_info
 
-    blas = sorted({f"{info.get('internal_api')} {info.get('version')}"
+    blas = sorted({f"{info.get('internal_api')} {info.get('version')} "
+                   f"{info.get('architecture')}"
                    for info in threadpool_info() if info.get("user_api") == "blas"})
-    return {"numpy": np.__version__, "scipy": scipy.__version__, "blas": blas,
-            "machine": platform.machine()}
+    return {"python": platform.python_version(), "numpy": np.__version__,
+            "scipy": scipy.__version__, "blas": blas, "machine": platform.machine()}
 
 
 def case_tolerances(case, reference):
@@ -437,10 +439,10 @@ sample there is the right limit. `halfcar compare` leaves the kink instants out 
 history and peak comparisons, since an implementation may legitimately store either limit.
 * `tolerances.json` - the tolerance of every quantity and how it was derived.
 * `case.json` - the case, the software version and git revision that built it, the
-  libraries its numbers depend on to the last bit (`numerics`: numpy, scipy, their BLAS,
-  the processor architecture), the reference integrator's settings, the SHA-256 of each
-  data file and `content_hash` (SHA-256 over the data files' names and bytes in the order
-  above). `halfcar reference verify` rebuilds a case bit-identically under the same
+  libraries its numbers depend on to the last bit (`numerics`: Python, numpy, scipy, their
+  BLAS and its kernels, the processor architecture), the reference integrator's settings,
+  the SHA-256 of each data file and `content_hash` (SHA-256 over the data files' names and
+  bytes in the order above). `halfcar reference verify` rebuilds a case bit-identically under the same
   `numerics`, and within its tolerances under any.
 
 ## Sign conventions and wheel indexing
