@@ -88,7 +88,8 @@ class Levels:
     fem_substeps : tuple of int
         Substeps of the finest mesh, coarse to fine.
     galerkin_band : float
-        s; the largest last change in ``N`` (patch-mean) accepted as converged.
+        s; the largest band of the basis (patch-mean; :func:`changes_beyond`) accepted
+        as converged.
     agreement_band : float
         s; the largest FE-minus-Galerkin switch-instant difference at the finest
         levels the check accepts.
@@ -120,7 +121,7 @@ LEVELS = {
 
 FINE_LEVELS = Levels(galerkin=(150, 200, 250), alpha_substeps=(128, 256, 512),
                      fem_elements=(256, 512, 1024), fem_substeps=(128, 256, 512),
-                     galerkin_band=5e-7, agreement_band=TARGET,
+                     galerkin_band=TARGET, agreement_band=TARGET,
                      agreement_why="Issue 16's target (measured: 3.5e-7 s at E = 1024, "
                                    "dt/512, against N = 250).")
 """Levels that reach the target, for ``benchmarks/gap.py``: 13 minutes of CPU on an idle
@@ -288,26 +289,41 @@ def last_change(family):
     return family[keys[-1]].located - family[keys[-2]].located
 
 
-def largest_change_beyond(family, cutoff):
-    """Largest ``|change|`` of the instants over the refinements of ``{N: Instants}`` that
-    end beyond ``N = cutoff``, s (0 if none does).
+def changes_beyond(family, cutoff):
+    """Changes of the instants (finer minus coarser, s; shape (k, 3)) over the refinements
+    of ``{N: Instants}`` that end beyond ``N = cutoff``; the last refinement alone if none
+    does.
 
     Beyond the patch-load cut-off the two tyre readings' modal weights
     differ; below it both series move alike. The convergence in ``N`` is
-    not monotone (a refinement can move the instants less than the next
-    one), so the readings are compared on their largest change there, not
-    on the last one.
+    not monotone (a refinement can move the instants less than the one
+    before: from N = 200 to 250 less than from 150 to 200), so both the
+    basis's band and the comparison of the readings take the largest change
+    there, not the last one.
     """
     keys = sorted(family)
-    return max((float(np.abs(family[b].located - family[a].located).max())
-                for a, b in zip(keys, keys[1:]) if b > cutoff), default=0.0)
+    pairs = [(a, b) for a, b in zip(keys, keys[1:]) if b > cutoff] or [tuple(keys[-2:])]
+    return np.array([family[b].located - family[a].located for a, b in pairs])
 
 
-def _galerkin_convergence(measured):
-    """Band of the complete basis: its last change in ``N`` (see the text for why)."""
-    change = last_change(measured.galerkin)
+def largest_change_beyond(family, cutoff):
+    """``max |change|`` of :func:`changes_beyond`, s."""
+    return float(np.abs(changes_beyond(family, cutoff)).max())
+
+
+def target_met(gap, loss_gap):
+    """Whether the FE and Galerkin switch instants (``gap``) and contact-loss times
+    (``loss_gap``) agree within :data:`TARGET`: the one test the study's texts use."""
+    return float(max(np.abs(gap).max(), np.abs(loss_gap).max())) <= TARGET
+
+
+def _galerkin_convergence(measured, cutoff):
+    """Band of the complete basis: its largest change in ``N`` beyond the cut-off, per
+    instant (:func:`changes_beyond`)."""
     finest = measured.galerkin[max(measured.galerkin)]
-    return Convergence(finest.located, np.abs(change), change)
+    return Convergence(finest.located,
+                       np.abs(changes_beyond(measured.galerkin, cutoff)).max(axis=0),
+                       last_change(measured.galerkin))
 
 
 @dataclass(frozen=True)
@@ -472,28 +488,36 @@ def _galerkin_section(levels, measured, galerkin, modes):
     table = Table("gap_galerkin", "Complete sine basis, exact time: switch instants against N",
                   ["model", "level", "value", *INSTANT_COLUMNS], rows,
                   note="Paper's clock (the run's instants + 0.45 s).")
-    worst = float(np.abs(galerkin.last_change).max())
-    beyond = largest_change_beyond(measured.galerkin, modes.cutoff)
+    last = float(np.abs(galerkin.last_change).max())
+    beyond = float(galerkin.band.max())
     centre_beyond = largest_change_beyond(measured.centre, modes.cutoff)
+    centre_last = float(np.abs(last_change(measured.centre)).max())
     fine, coarse = levels.galerkin[-1], levels.galerkin[-2]
+    several = sum(1 for n in levels.galerkin[1:] if n > modes.cutoff) > 1
     text = (
         f"**The complete basis in N.** With the patch-mean reading the switch instants move "
-        f"by at most {worst:.2g} s from N = {coarse} to {fine}; that last change is taken as "
-        "the basis's band (its convergence is not monotone, so no order is fitted)."
-        + (f" Over the refinements that end beyond the patch-load cut-off (n = {modes.cutoff})"
-           f" the paper's centre reading moves them by up to {centre_beyond:.2g} s, "
-           f"{centre_beyond / max(beyond, 1e-300):.2g} times the patch-mean reading's "
-           f"{beyond:.2g} s: see the floor section." if fine > modes.cutoff else ""))
+        f"by at most {last:.2g} s from N = {coarse} to {fine}"
+        + (f", and by up to {beyond:.2g} s over the refinements that end beyond the "
+           f"patch-load cut-off (n = {modes.cutoff})" if several else "")
+        + "; the largest change beyond the cut-off (the last change where none lies beyond "
+        "it) is taken as the basis's band, since the convergence is not monotone (so no "
+        "order is fitted)."
+        + (f" Over the same refinements the paper's centre reading moves them by up to "
+           f"{centre_beyond:.2g} s, {centre_beyond / max(beyond, 1e-300):.2g} times the "
+           f"patch-mean reading's {beyond:.2g} s (over the last one alone {centre_last:.2g} s "
+           f"against {last:.2g} s): see the floor section." if fine > modes.cutoff else ""))
     checks = (
-        Check(f"Galerkin exact, patch-mean: last change in N of the switch instants "
-              f"(N = {coarse} to {fine})", worst, 0.0, levels.galerkin_band, "s",
+        Check("Galerkin exact, patch-mean: the basis's band, the largest change in N of the "
+              "switch instants beyond the cut-off", beyond, 0.0, levels.galerkin_band, "s",
               "Measured 1.5e-7 s from N = 100 to 150 (the modal weights of the patch-mean "
-              "reading fall like the load's sinc beyond n = 2L/b_L = 120) and 9e-6 s from 25 "
-              "to 50 (quick); band 3x."),
+              "reading fall like the load's sinc beyond n = 2L/b_L = 120), 9e-6 s from 25 to "
+              "50 (quick, the last change), band 3x; 4.5e-7 s from 150 to 200 (benchmarks/"
+              "gap.py, band: the 1e-6 s target)."),
         *((Check("Galerkin exact: largest change in N beyond the patch-load cut-off, centre "
-                 "reading over patch-mean reading", centre_beyond / beyond, 2.0, math.inf, "",
-                 "Measured 3.7 (N = 100 to 150; 11 over N = 150 to 250, where the last "
-                 "refinement alone moves the centre reading less): beyond the cut-off "
+                 "reading over patch-mean reading", centre_beyond / max(beyond, 1e-300), 2.0,
+                 math.inf, "",
+                 "Measured 3.7 (N = 100 to 150) and 11 (150 to 250; the last refinement "
+                 "alone moves the centre reading less, 0.66 times): beyond the cut-off "
                  "(n = 2L/b_L = 120) the patch-mean reading's modal weights fall with the "
                  "load's sinc, the centre reading's do not."),)
           if fine > modes.cutoff else ()),
@@ -604,11 +628,13 @@ def _agreement_section(levels, measured, galerkin, fem, time_errors):
     table = Table("gap_agreement", "The converged answers and their bands",
                   ["quantity", "galerkin_exact_s", "fem_s", "fem_minus_galerkin_s",
                    "galerkin_band_s", "fem_band_s", "combined_band_s"], rows,
-                  note=f"Galerkin: N = {levels.galerkin[-1]}, band = last change in N. FEM: "
+                  note=f"Galerkin: N = {levels.galerkin[-1]}, band = largest change in N "
+                       "beyond the cut-off. FEM: "
                        f"E = {levels.fem_elements[-1]} at dt/{levels.fem_substeps[-1]}, band = "
                        "last change in time + last change in mesh.")
     ratio = float(np.max(np.abs(gap) / band))
     worst = float(np.abs(gap).max())
+    met = target_met(gap, loss_gap)
     alpha_finest = time_errors.errors[-1]
     corrected_gap = gap - alpha_finest
     corrected = float(np.abs(corrected_gap).max())
@@ -617,9 +643,14 @@ def _agreement_section(levels, measured, galerkin, fem, time_errors):
         f"{', '.join(f'{d:.2g}' for d in gap)} s (t1, t2, t3), within their combined bands "
         f"({', '.join(f'{b:.2g}' for b in band)} s); the contact-loss times by "
         f"{', '.join(f'{d:.2g}' for d in loss_gap)} s (right, left). At "
-        f"{worst:.2g} s the gap is {worst / 1.8e-4:.2g} of the 1.8e-4 s at the output step, "
-        f"{'within' if worst <= TARGET else 'above'} the {TARGET:g} s target. "
-        + ("It is the time step's" if worst > TARGET else "The time step's share")
+        f"{worst:.2g} s the gap is {worst / 1.8e-4:.2g} of the 1.8e-4 s at the output step; "
+        f"instants and contact-loss times are {'within' if met else 'not within'} the "
+        f"{TARGET:g} s target. The bands: the Galerkin road's {galerkin.band.max():.2g} s is "
+        f"{'within' if galerkin.band.max() <= TARGET else 'above'} the target, the FE road's "
+        f"{fem.band.max():.2g} s {'within' if fem.band.max() <= TARGET else 'above'} it "
+        f"(its last mesh refinement moves the instants by {np.abs(fem.mesh_change).max():.2g} "
+        f"s, its last time refinement by {np.abs(fem.time_change).max():.2g} s). "
+        + ("It is the time step's" if not met else "The time step's share")
         + ": the same integrator at the same step misses the exact Galerkin answer "
         f"by {', '.join(f'{d:.2g}' for d in alpha_finest)} s. With that error (measured at "
         "the same step on the Galerkin road, where exact time is available) taken off, the FE "
@@ -643,6 +674,8 @@ def _agreement_section(levels, measured, galerkin, fem, time_errors):
                    data={"gap_s": gap.tolist(), "band_s": band.tolist(),
                          "galerkin_band_s": galerkin.band.tolist(),
                          "fem_band_s": fem.band.tolist(),
+                         "fem_time_change_s": fem.time_change.tolist(),
+                         "fem_mesh_change_s": fem.mesh_change.tolist(),
                          "loss_gap_s": loss_gap.tolist(),
                          "time_corrected_gap_s": corrected_gap.tolist()})
 
@@ -655,7 +688,10 @@ def _floor_section(levels, measured, galerkin, fem, time_errors, modes):
               if errors[-1] > TARGET else modes.finest_step)
     fem_cost = measured.cpu["fem_time"] / sum(levels.fem_substeps) * (
         levels.fem_substeps[-1] * modes.finest_step / needed)
-    met = float(np.abs(fem.value - galerkin.value).max()) <= TARGET
+    gap = fem.value - galerkin.value
+    loss_gap = (measured.fem_time[max(measured.fem_time)].losses
+                - measured.galerkin[max(measured.galerkin)].losses)
+    met = target_met(gap, loss_gap)
     ringing = (
         "the tyre reads the road under the patch, and each bump edge (a jump of the road "
         "slope, so of the tyre damper's force) rings every beam mode, which the foundation "
@@ -671,10 +707,15 @@ def _floor_section(levels, measured, galerkin, fem, time_errors, modes):
             f"**What it takes.** (1) Time: {ringing}; there generalized-alpha misses the "
             f"exact instants on the Galerkin road by {errors[-1]:.2g} s (fitted order "
             f"{order:.2g} over dt/{levels.alpha_substeps[0]}-dt/{levels.alpha_substeps[-1]}), "
-            f"within the {TARGET:g} s target, at {measured.cpu['fem_time']:.3g} s of CPU for "
+            f"{'within' if errors[-1] <= TARGET else 'above'} the {TARGET:g} s target, at "
+            f"{measured.cpu['fem_time']:.3g} s of CPU for "
             f"the FE road's time family on {levels.fem_elements[-1]} elements. (2) The mesh: "
             f"its last refinement, to {levels.fem_elements[-1]} elements, moves the instants "
-            f"by {np.abs(fem.mesh_change).max():.2g} s. (3) The paper's centre reading")
+            f"by {np.abs(fem.mesh_change).max():.2g} s"
+            + (f", more than the target: the FE road's own band is not below it (the "
+               "agreement of the two roads is; a finer mesh would settle it)"
+               if np.abs(fem.mesh_change).max() > TARGET else "")
+            + ". (3) The paper's centre reading")
     else:
         text = (
             f"**The floor.** Two things stop the agreement short of {TARGET:g} s. (1) Time: "
@@ -693,9 +734,8 @@ def _floor_section(levels, measured, galerkin, fem, time_errors, modes):
         "modal weights do not fall with n, so beyond the cut-off its modal series converges "
         "more slowly than the patch-mean reading's, whose weights fall with the load's sinc"
         + (f" - the refinements in N beyond the cut-off (to N = {levels.galerkin[-1]}) move "
-           f"the instants by up to {centre_beyond:.2g} s against "
-           f"{largest_change_beyond(measured.galerkin, modes.cutoff):.2g} s with "
-           "the patch-mean reading, so a centre-reading reference at 1e-6 s needs N well "
+           f"the instants by up to {centre_beyond:.2g} s against {galerkin.band.max():.2g} s "
+           "with the patch-mean reading, so a centre-reading reference at 1e-6 s needs N well "
            "beyond the cut-off, where the exact propagation's cost grows steeply (its "
            "substeps follow the largest eigenvalue)."
            if levels.galerkin[-1] > modes.cutoff else
@@ -777,6 +817,9 @@ def readme_gap_text(report):
     levels = data["levels"]
     worst = max(abs(d) for d in data["gap_s"])
     loss = max(abs(d) for d in data["loss_gap_s"])
+    met = target_met(np.array(data["gap_s"]), np.array(data["loss_gap_s"]))
+    galerkin_band, fem_band = max(data["galerkin_band_s"]), max(data["fem_band_s"])
+    mesh = max(abs(d) for d in data["fem_mesh_change_s"])
     minutes = data["wall_seconds"]["total"] / 60
     paragraph = (
         "At finer levels (`python benchmarks/gap.py`, `benchmarks/results/gap/`; "
@@ -784,11 +827,14 @@ def readme_gap_text(report):
         f"{levels['fem_elements'][-1]} elements at dt/{levels['fem_substeps'][-1]} and the "
         f"complete sine basis at N = {levels['galerkin'][-1]} with exact time (patch-mean "
         f"reading), the switch instants differ by at most {worst:.2g} s and the contact-loss "
-        f"times by at most {loss:.2g} s (target {TARGET:g} s: "
-        f"{'met' if max(worst, loss) <= TARGET else 'not met'}); uncertainty bands: "
-        f"{max(data['galerkin_band_s']):.2g} s for the Galerkin road (its last change in N), "
-        f"{max(data['fem_band_s']):.2g} s for the FE road (its last change in time plus its "
-        "last change in the mesh).")
+        f"times by at most {loss:.2g} s (target {TARGET:g} s: {'met' if met else 'not met'}). "
+        f"Uncertainty bands: {galerkin_band:.2g} s for the Galerkin road (its largest change "
+        f"in N beyond the patch-load cut-off), {'within' if galerkin_band <= TARGET else 'above'}"
+        f" the target; {fem_band:.2g} s for the FE road (its last change in time plus its last "
+        f"change in the mesh), {'within' if fem_band <= TARGET else 'above'} it"
+        + (f": its last mesh refinement still moves the instants by {mesh:.2g} s, so the FE "
+           "road alone is not converged to the target, though the two roads agree within it."
+           if fem_band > TARGET else "."))
     return textwrap.fill(paragraph, 100, break_on_hyphens=False, break_long_words=False)
 
 
@@ -816,10 +862,10 @@ def gap_study(quick=False, levels=None, workers=1, progress=None):
 def _study(levels, workers=1, progress=None):
     scenario = shifted_scenario()
     measured = _measure(levels, scenario, Runner(), workers, progress)
-    galerkin = _galerkin_convergence(measured)
+    modes = _modes(levels, scenario)
+    galerkin = _galerkin_convergence(measured, modes.cutoff)
     time_errors = _time_errors(measured, scenario.run.time_step)
     fem = _fem_convergence(measured)
-    modes = _modes(levels, scenario)
     sections = [
         _setup_section(levels, scenario),
         _galerkin_section(levels, measured, galerkin, modes),
