@@ -823,7 +823,9 @@ def readme_gap_text(report):
     minutes = data["wall_seconds"]["total"] / 60
     paragraph = (
         "At finer levels (`python benchmarks/gap.py`, `benchmarks/results/gap/`; "
-        f"{minutes:.0f} minutes of CPU) the gap closes: with the FE road on "
+        f"{minutes:.0f} minutes of CPU) "
+        + ("the two roads agree within the target" if met else "the gap stays above the target")
+        + ": with the FE road on "
         f"{levels['fem_elements'][-1]} elements at dt/{levels['fem_substeps'][-1]} and the "
         f"complete sine basis at N = {levels['galerkin'][-1]} with exact time (patch-mean "
         f"reading), the switch instants differ by at most {worst:.2g} s and the contact-loss "
