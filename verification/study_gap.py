@@ -87,43 +87,64 @@ class Levels:
         FE meshes (the mesh rule), coarse to fine; each runs at the finest substeps.
     fem_substeps : tuple of int
         Substeps of the finest mesh, coarse to fine.
-    galerkin_band : float
-        s; the largest band of the basis (patch-mean; :func:`changes_beyond`) accepted
-        as converged.
-    agreement_band : float
-        s; the largest FE-minus-Galerkin switch-instant difference at the finest
-        levels the check accepts.
-    agreement_why : str
-        What that band rests on (the measurement it was set from).
+    bands : dict
+        The checks' bands at these levels: ``{check: (largest accepted value, s; what
+        it rests on)}`` for ``"galerkin"`` (the basis's band, :func:`changes_beyond`),
+        ``"alpha"`` (generalized-alpha's error on the Galerkin road at the finest
+        step), ``"same_integrator"`` (the two roads under the same integrator),
+        ``"agreement"`` (FE minus Galerkin, the finest levels) and ``"corrected"``
+        (the same with the integrator's error removed).
     """
 
     galerkin: tuple
     alpha_substeps: tuple
     fem_elements: tuple
     fem_substeps: tuple
-    galerkin_band: float
-    agreement_band: float
-    agreement_why: str
+    bands: dict
 
+
+_GALERKIN_WHY = ("Measured 1.5e-7 s from N = 100 to 150 (the modal weights of the patch-mean "
+                 "reading fall like the load's sinc beyond n = 2L/b_L = 120), 9e-6 s from 25 "
+                 "to 50 (quick, the last change), band 3x; 4.5e-7 s from 150 to 200 "
+                 "(benchmarks/gap.py, band: the 1e-6 s target).")
+_ALPHA_WHY = ("Measured 5.4e-6 s at dt/64 (N = 150) and 6.4e-6 s at dt/16 (N = 50, quick; "
+              "1.8e-4 s at dt); band 3x.")
+_SAME_WHY = ("Measured 1.7e-6 s at E = 512 against N = 150 (dt/16-dt/64), 9.2e-6 s at "
+             "E = 256 against N = 50 (quick); band 3x. The FE and modal spaces converge onto "
+             "each other when time is held fixed.")
+_CORRECTED_WHY = ("Measured 7.1e-7 s at E = 512, dt/64 (below the 1e-6 s target; quick, "
+                  "E = 256 at dt/16: 6.4e-6 s); band 3.5x (quick 3x). The FE road's own time "
+                  "error equals the Galerkin road's to this level, so the gap is the "
+                  "integrator's.")
 
 LEVELS = {
     True: Levels(galerkin=(25, 50), alpha_substeps=(8, 16), fem_elements=(128, 256),
-                 fem_substeps=(8, 16), galerkin_band=3e-5, agreement_band=1e-4,
-                 agreement_why="Measured 4.0e-6 s at E = 256, dt/16 (its FE band 5.3e-5 s); "
-                               "band about 2x its FE band."),
+                 fem_substeps=(8, 16), bands={
+                     "galerkin": (3e-5, _GALERKIN_WHY), "alpha": (2e-5, _ALPHA_WHY),
+                     "same_integrator": (3e-5, _SAME_WHY),
+                     "agreement": (1e-4, "Measured 4.0e-6 s at E = 256, dt/16 (its FE band "
+                                         "5.3e-5 s); band about 2x its FE band."),
+                     "corrected": (2e-5, _CORRECTED_WHY)}),
     False: Levels(galerkin=(50, 100, 150), alpha_substeps=(16, 32, 64),
-                  fem_elements=(128, 256, 512), fem_substeps=(16, 32, 64),
-                  galerkin_band=5e-7, agreement_band=2e-5,
-                  agreement_why="Measured 5.2e-6 s at E = 512, dt/64 (1.8e-4 s at dt); band "
-                                "about 4x."),
+                  fem_elements=(128, 256, 512), fem_substeps=(16, 32, 64), bands={
+                      "galerkin": (5e-7, _GALERKIN_WHY), "alpha": (1.5e-5, _ALPHA_WHY),
+                      "same_integrator": (5e-6, _SAME_WHY),
+                      "agreement": (2e-5, "Measured 5.2e-6 s at E = 512, dt/64 (1.8e-4 s at "
+                                          "dt); band about 4x."),
+                      "corrected": (2.5e-6, _CORRECTED_WHY)}),
 }
 """Quick (``True``, ~10 s of CPU) and full (``False``, ~75 s) levels: the report's."""
 
-FINE_LEVELS = Levels(galerkin=(150, 200, 250), alpha_substeps=(128, 256, 512),
-                     fem_elements=(256, 512, 1024), fem_substeps=(128, 256, 512),
-                     galerkin_band=TARGET, agreement_band=TARGET,
-                     agreement_why="Issue 16's target (measured: 3.5e-7 s at E = 1024, "
-                                   "dt/512, against N = 250).")
+FINE_LEVELS = Levels(
+    galerkin=(150, 200, 250), alpha_substeps=(128, 256, 512), fem_elements=(256, 512, 1024),
+    fem_substeps=(128, 256, 512), bands={
+        "galerkin": (TARGET, "Issue 16's target (measured: 4.5e-7 s, N = 150 to 200)."),
+        "alpha": (1.5e-6, "Measured 4.2e-7 s at dt/512 (N = 250); band 3.5x."),
+        "same_integrator": (3e-6, "Measured 8.8e-7 s at E = 1024 against N = 250 "
+                                  "(dt/128-dt/512); band 3.5x."),
+        "agreement": (TARGET, "Issue 16's target (measured: 3.5e-7 s at E = 1024, dt/512, "
+                              "against N = 250)."),
+        "corrected": (1.5e-6, "Measured 3.7e-7 s at E = 1024, dt/512; band 4x.")})
 """Levels that reach the target, for ``benchmarks/gap.py``: 13 minutes of CPU on an idle
 machine, most of it the FE road on 1024 elements at dt/512 (5 minutes) - beyond the report's
 4-minute budget."""
@@ -462,6 +483,12 @@ def _rows(family, label, size_name):
 INSTANT_COLUMNS = ["t1_s", "t2_s", "t3_s", "loss_right_s", "loss_left_s", "switches"]
 
 
+def _band(levels, check):
+    """``(high, unit, why)`` of ``check`` at ``levels``: the tail of its :class:`Check`."""
+    high, why = levels.bands[check]
+    return high, "s", why
+
+
 def _setup_section(levels, scenario):
     dt = scenario.run.time_step
     return Section(text=(
@@ -508,11 +535,7 @@ def _galerkin_section(levels, measured, galerkin, modes):
            f"against {last:.2g} s): see the floor section." if fine > modes.cutoff else ""))
     checks = (
         Check("Galerkin exact, patch-mean: the basis's band, the largest change in N of the "
-              "switch instants beyond the cut-off", beyond, 0.0, levels.galerkin_band, "s",
-              "Measured 1.5e-7 s from N = 100 to 150 (the modal weights of the patch-mean "
-              "reading fall like the load's sinc beyond n = 2L/b_L = 120), 9e-6 s from 25 to "
-              "50 (quick, the last change), band 3x; 4.5e-7 s from 150 to 200 (benchmarks/"
-              "gap.py, band: the 1e-6 s target)."),
+              "switch instants beyond the cut-off", beyond, 0.0, *_band(levels, "galerkin")),
         *((Check("Galerkin exact: largest change in N beyond the patch-load cut-off, centre "
                  "reading over patch-mean reading", centre_beyond / max(beyond, 1e-300), 2.0,
                  math.inf, "",
@@ -552,9 +575,7 @@ def _time_section(levels, measured, time_errors, scenario):
     checks = (
         Check(f"generalized-alpha on the Galerkin road at dt/{time_errors.substeps[-1]}: "
               "largest switch-instant error", finest, 0.0,
-              1.5e-5 if levels.alpha_substeps[-1] >= 64 else 2e-5, "s",
-              "Measured 5.4e-6 s at dt/64 (N = 150) and 6.4e-6 s at dt/16 (N = 50, quick; "
-              "1.8e-4 s at dt); band 3x."),
+              *_band(levels, "alpha")),
     )
     return Section(text=text, tables=(table,), checks=checks)
 
@@ -598,10 +619,7 @@ def _fem_section(levels, measured, fem, element_sizes):
     checks = (
         Check("same integrator and step: FE finest mesh minus Galerkin finest N, largest "
               "instant difference over the steps tried", same, 0.0,
-              5e-6 if levels.fem_elements[-1] >= 512 else 3e-5, "s",
-              "Measured 1.7e-6 s at E = 512 against N = 150 (dt/16-dt/64), 9.2e-6 s at "
-              "E = 256 against N = 50 (quick); band 3x. The FE and modal spaces converge "
-              "onto each other when time is held fixed."),
+              *_band(levels, "same_integrator")),
         Check("FE road: every level has the example's 4 switches in the same order",
               float(len({inst.pattern for inst in (*measured.fem_time.values(),
                                                    *measured.fem_mesh.values())})), 1.0, 1.0,
@@ -662,13 +680,10 @@ def _agreement_section(levels, measured, galerkin, fem, time_errors):
               "band", ratio, 0.0, 1.0, "",
               "The two converged answers agree within their uncertainty bands."),
         Check("FE minus Galerkin at the finest levels: largest switch-instant difference",
-              worst, 0.0, levels.agreement_band, "s", levels.agreement_why),
+              worst, 0.0, *_band(levels, "agreement")),
         Check("FE road with the integrator's error (measured on the Galerkin road at the "
               "same step) removed, minus the exact Galerkin road: largest instant difference",
-              corrected, 0.0, 2.5e-6 if levels.fem_elements[-1] >= 512 else 2e-5, "s",
-              "Measured 7.1e-7 s at E = 512, dt/64 (below the 1e-6 s target; quick, E = 256 "
-              "at dt/16: 6.4e-6 s); band 3.5x (quick 3x). The FE road's own time error equals "
-              "the Galerkin road's to this level, so the gap is the integrator's."),
+              corrected, 0.0, *_band(levels, "corrected")),
     )
     return Section(text=text, tables=(table,), checks=checks,
                    data={"gap_s": gap.tolist(), "band_s": band.tolist(),
