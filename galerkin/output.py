@@ -263,7 +263,14 @@ class OutputSet:
             missing.append(probe)
             probe = probe.parent
         for path in reversed(missing):
-            os.mkdir(path, 0o777)
+            try:
+                os.mkdir(path, 0o777)
+            except FileExistsError:
+                # another run made it since the check (two runs started together):
+                # use it, but it is not ours to remove; the lock decides who writes
+                if path.is_dir() and not path.is_symlink():
+                    continue
+                raise
             self._created.append(path)
 
     def _acquire_lock(self):

@@ -259,6 +259,29 @@ def test_a_second_writer_is_refused_with_a_clear_message(tmp_path, capsys, rigid
     assert housekeeping_left(directory) == []
 
 
+def test_a_directory_another_run_creates_meanwhile_is_used_not_refused(tmp_path, monkeypatch,
+                                                                       rigid_result):
+    """Two runs started together both find the directory missing; the one whose mkdir
+    comes second must take it (then the lock decides), not fail with 'File exists'
+    (seen once in CI in test_concurrent_cli_writers_never_mix_their_sets)."""
+    import galerkin.output as output
+
+    directory = tmp_path / "new" / "run"
+    real_mkdir = os.mkdir
+
+    def raced_mkdir(path, mode=0o777):
+        if Path(path) == directory:
+            real_mkdir(path, mode)  # the other run, just before this one
+        real_mkdir(path, mode)
+
+    monkeypatch.setattr(output.os, "mkdir", raced_mkdir)
+    with open_output_set(directory, name="--out") as out:
+        monkeypatch.setattr(output.os, "mkdir", real_mkdir)
+        write_result(out, rigid_result)
+    assert verify_output_set(directory) == []
+    assert housekeeping_left(directory) == []
+
+
 def test_concurrent_cli_writers_never_mix_their_sets(tmp_path):
     """Issue: two concurrent runs mixed history.csv (10,001 rows) with a
     summary.json of 50,001 samples. Two runs of different lengths start
