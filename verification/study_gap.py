@@ -50,6 +50,7 @@ from galerkin.threads import single_threaded_blas
 from fem_reference.road_model_fem import fem_road
 
 from .convergence import fitted_order, observed_order_pairwise, richardson_extrapolate
+from .references import beam_frequencies
 from .runs import Run, Runner
 from .study import Check, Figure, Section, Table, merge_sections
 
@@ -455,11 +456,6 @@ class Modes:
 def _modes(levels, scenario):
     beam, vehicle = scenario.road_beam, scenario.vehicle
     cutoff = int(round(2 * beam.length / vehicle.wheel_width))
-
-    def omega(n):
-        return math.sqrt((beam.foundation_stiffness + beam.bending_stiffness_per_width
-                          * (n * math.pi / beam.length) ** 4) / beam.mass_per_area)
-
     galerkin = galerkin_road(scenario, levels.galerkin[-1], "full")
     fem = fem_road(scenario, levels.fem_elements[-1])
     # largest generalised eigenvalue of the FE road alone (K w = omega^2 M w); a fixed
@@ -468,7 +464,7 @@ def _modes(levels, scenario):
     top = float(eigsh(fem.stiffness.tocsc(), k=1, M=fem.mass.tocsc(), which="LM",
                       v0=np.ones(fem.size), return_eigenvectors=False, tol=1e-6)[0])
     galerkin_top = float(np.sqrt(np.max(np.diag(galerkin.stiffness) / np.diag(galerkin.mass))))
-    return Modes(cutoff, omega(cutoff), galerkin_top, math.sqrt(top),
+    return Modes(cutoff, float(beam_frequencies(beam, cutoff)), galerkin_top, math.sqrt(top),
                  scenario.run.time_step / levels.fem_substeps[-1])
 
 
