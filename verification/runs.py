@@ -139,12 +139,12 @@ class Runner:
         if not isinstance(run, Run):
             raise ParameterError("run", run, "a verification.runs.Run")
         if run not in self._records:
-            started = time.perf_counter()
-            result = run.simulate()
-            seconds = time.perf_counter() - started
-            kept = result if self._keep is None else self._keep(result)
-            self._records[run] = RunRecord(run, kept, seconds)
+            self._records[run] = self._new_record(run, *_timed_simulation(run))
         return self._records[run]
+
+    def _new_record(self, run, result, seconds):
+        """The :class:`RunRecord` of ``run``: its result, or what ``keep`` makes of it."""
+        return RunRecord(run, result if self._keep is None else self._keep(result), seconds)
 
     def prefetch(self, runs, workers=1, progress=None):
         """Simulate those of ``runs`` not yet recorded, on ``workers`` processes.
@@ -200,8 +200,7 @@ class Runner:
                     if outcome == "error":
                         raise rebuilt_exception(value)
                     run = pending[index]
-                    kept = value if self._keep is None else self._keep(value)
-                    finished[run] = RunRecord(run, kept, seconds)
+                    finished[run] = self._new_record(run, value, seconds)
                     if progress is not None:
                         progress(len(finished), len(pending), run, seconds)
         finally:
@@ -220,15 +219,20 @@ class Runner:
         return sum(record.wall_seconds for record in self._records.values())
 
 
+def _timed_simulation(run):
+    """``(run.simulate(), its wall time in s)``."""
+    started = time.perf_counter()
+    result = run.simulate()
+    return result, time.perf_counter() - started
+
+
 def _simulate_timed(task):
     """One :meth:`Runner.prefetch` worker's run: ``task = (index, run)`` ->
-    ``(index, "result", result, wall seconds)``, or ``(index, "error", payload, s)``
+    ``(index, "result", result, wall seconds)``, or ``(index, "error", payload, None)``
     with the exception as :func:`~galerkin.interrupt.exception_payload` describes it
     (plain pickling cannot rebuild the project's errors)."""
     index, run = task
-    started = time.perf_counter()
     try:
-        result = run.simulate()
+        return (index, "result", *_timed_simulation(run))
     except BaseException as error:  # noqa: BLE001 - sent back whole, raised in the parent
-        return index, "error", exception_payload(error), time.perf_counter() - started
-    return index, "result", result, time.perf_counter() - started
+        return index, "error", exception_payload(error), None
