@@ -303,17 +303,12 @@ class _WholeRoad:
     """
 
     def __init__(self, profile, end):
-        self.profile = profile
         self.kinks = [t for t in profile.kink_times() if 0.0 < t <= end]
-        self.pieces = {}
+        self.pieces = [_RoadPiece(profile, start) for start in [0.0] + self.kinks]
 
     def height_and_rate(self, t):
         """``(r_j, r_j')`` under both wheels at ``t`` (right limits at a kink), m and m/s."""
-        index = bisect.bisect_right(self.kinks, t)
-        if index not in self.pieces:
-            start = 0.0 if index == 0 else self.kinks[index - 1]
-            self.pieces[index] = _RoadPiece(self.profile, start)
-        return self.pieces[index].height_and_rate(t)
+        return self.pieces[bisect.bisect_right(self.kinks, t)].height_and_rate(t)
 
 
 class _FirstOrderSystem:
