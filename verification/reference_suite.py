@@ -442,8 +442,8 @@ history and peak comparisons, since an implementation may legitimately store eit
   libraries its numbers depend on to the last bit (`numerics`: Python, numpy, scipy, their
   BLAS and its kernels, the processor architecture), the reference integrator's settings,
   the SHA-256 of each data file and `content_hash` (SHA-256 over the data files' names and
-  bytes in the order above). `halfcar reference verify` rebuilds a case bit-identically under the same
-  `numerics`, and within its tolerances under any.
+  bytes in the order above). `halfcar reference verify` rebuilds a case bit-identically
+  under the same `numerics`, and within its tolerances under any.
 
 ## Sign conventions and wheel indexing
 
