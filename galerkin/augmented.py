@@ -1,14 +1,18 @@
 """The augmented state of the coupled system and its autonomous matrix, written once.
 
-Between two events (a road-slope jump or a contact switch) the coupled
+Between two events (a road kink or a contact switch) the coupled
 system ``M q'' + C(s) q' + K(s) q = F(t, s)`` (:mod:`galerkin.system`) is
-linear and time-invariant, and each wheel's road height is quadratic in
-time. Appending the constant 1 and each wheel's road Taylor data makes it
-autonomous:
+linear and time-invariant, and each wheel's road height is a polynomial in
+time of the profile's degree ``d`` (:attr:`~galerkin.profiles.RoadProfile.road_degree`:
+2, or 3 for an enveloped road with curved features). Appending the constant 1
+and each wheel's road Taylor data makes it autonomous:
 
     z = [q, q', 1, r_1, r_1', r_1'', r_2, r_2', r_2''],    z' = A(s) z,
 
-with ``(r_j'')' = 0``. A system with extra forcing (:mod:`galerkin.forcing`) appends
+with ``(r_j'')' = 0``; on a road of degree 3 each wheel's data end with
+``r_j'''`` (``(r_j'')' = r_j'''``, ``(r_j''')' = 0``); a road of degree 2 has no
+such entries.
+A system with extra forcing (:mod:`galerkin.forcing`) appends
 its exosystem ``theta`` (``theta' = Lambda theta``, its forces ``B(s) theta`` in the
 accelerations): ``z = [q, q', 1, road data, theta]``. :class:`AugmentedLayout` says where each part of
 ``z`` sits; :func:`augmented_matrix` builds ``A(s)``, :func:`first_order_matrix`
@@ -29,13 +33,16 @@ import scipy.linalg as la
 import scipy.sparse as sp
 
 ROAD_DATA_PER_WHEEL = 3
-"""Road Taylor data per wheel in ``z``: height ``r_j`` (m), rate ``r_j'`` (m/s),
-curvature in time ``r_j''`` (m/s^2)."""
+"""Road Taylor data per wheel in ``z`` on a road of degree 2: height ``r_j`` (m), rate
+``r_j'`` (m/s), curvature in time ``r_j''`` (m/s^2); a road of degree ``d`` has
+``d + 1`` (:attr:`AugmentedLayout.road_data_size`)."""
 
 
 @dataclass(frozen=True)
 class AugmentedLayout:
     """Index layout of ``z = [q, q', 1, r_1, r_1', r_1'', r_2, r_2', r_2'', theta]``.
+
+    On a road of degree 3 each wheel's road data are ``r_j, r_j', r_j'', r_j'''``.
 
     Parameters
     ----------
@@ -43,6 +50,9 @@ class AugmentedLayout:
         Number of generalised coordinates ``4 + n`` (``CoupledSystem.size``).
     forcing : int
         Size ``K`` of the extra forcing's exosystem ``theta`` (0: none).
+    road_degree : {2, 3}
+        Degree ``d`` of the road in time between kinks
+        (:attr:`~galerkin.profiles.RoadProfile.road_degree`).
 
     Examples
     --------
@@ -51,20 +61,32 @@ class AugmentedLayout:
     (25, 18, slice(22, 25, None))
     >>> AugmentedLayout(9, forcing=3).forcing_data
     slice(25, 28, None)
+    >>> AugmentedLayout(9, road_degree=3).road_data(1)
+    slice(23, 27, None)
     """
 
     coordinates: int
     forcing: int = 0
+    road_degree: int = 2
+
+    def __post_init__(self):
+        assert self.road_degree in (2, 3), self.road_degree
 
     @classmethod
     def of(cls, system):
-        """The layout of a :class:`~galerkin.system.CoupledSystem`."""
-        return cls(system.size, system.extra_size)
+        """The layout of a :class:`~galerkin.system.CoupledSystem` (the degree: its
+        scenario's profile's)."""
+        return cls(system.size, system.extra_size, system.scenario.profile.road_degree)
+
+    @property
+    def road_data_size(self):
+        """Road Taylor data per wheel, ``d + 1``."""
+        return self.road_degree + 1
 
     @property
     def dimension(self):
-        """Length of ``z``: ``2 (4 + n) + 7 + K``."""
-        return 2 * self.coordinates + 1 + 2 * ROAD_DATA_PER_WHEEL + self.forcing
+        """Length of ``z``: ``2 (4 + n) + 1 + 2 (d + 1) + K``."""
+        return 2 * self.coordinates + 1 + 2 * self.road_data_size + self.forcing
 
     @property
     def forcing_data(self):
@@ -103,7 +125,7 @@ class AugmentedLayout:
 
     def road_height(self, wheel):
         """Index of ``r_j`` of ``wheel`` (0 = left, 1 = right)."""
-        return self.constant + 1 + ROAD_DATA_PER_WHEEL * wheel
+        return self.constant + 1 + self.road_data_size * wheel
 
     def road_rate(self, wheel):
         """Index of ``r_j'``."""
@@ -113,10 +135,14 @@ class AugmentedLayout:
         """Index of ``r_j''``."""
         return self.road_height(wheel) + 2
 
+    def road_derivative(self, wheel, order):
+        """Index of the ``order``-th time derivative of ``r_j`` (0 .. d)."""
+        return self.road_height(wheel) + order
+
     def road_data(self, wheel):
-        """Slice of ``[r_j, r_j', r_j'']``."""
+        """Slice of ``[r_j, r_j', r_j'']`` (``.., r_j'''`` on a road of degree 3)."""
         start = self.road_height(wheel)
-        return slice(start, start + ROAD_DATA_PER_WHEEL)
+        return slice(start, start + self.road_data_size)
 
     def set_road(self, z, road_data):
         """Write both wheels' road data into ``z`` (in place).
@@ -124,9 +150,10 @@ class AugmentedLayout:
         Parameters
         ----------
         z : ndarray, shape (dimension,) or (K, dimension)
-        road_data : ndarray, shape (2, 3) or (2, K, 3)
-            Per wheel ``[r_j, r_j', r_j'']`` (m, m/s, m/s^2), as
-            :meth:`~galerkin.profiles.RoadProfile.polynomial` gives them.
+        road_data : ndarray, shape (2, d + 1) or (2, K, d + 1)
+            Per wheel ``[r_j, r_j', r_j'']`` (m, m/s, m/s^2; ``r_j'''``, m/s^3, on a
+            road of degree 3), as :meth:`~galerkin.profiles.RoadProfile.polynomial`
+            gives them.
         """
         for wheel in range(2):
             z[..., self.road_data(wheel)] = road_data[wheel]
@@ -177,7 +204,8 @@ def augmented_matrix(system, state, divide_diagonal=True):
     The rows of ``q'`` hold the accelerations
     ``M^-1 (-K(s) q - C(s) q' + g f_gravity + sum_j s_j h_j (k_L r_j + c_L r_j') + B(s) theta)``;
     the road rows shift each wheel's Taylor data (``r' = r'``, ``(r')' = r''``,
-    ``(r'')' = 0``); the rows of ``theta`` hold ``Lambda`` (extra forcing only).
+    ``(r'')' = 0``, or on a road of degree 3 ``(r'')' = r'''``, ``(r''')' = 0``); the
+    rows of ``theta`` hold ``Lambda`` (extra forcing only).
 
     Parameters
     ----------
@@ -207,9 +235,9 @@ def augmented_matrix(system, state, divide_diagonal=True):
     matrix[layout.positions, layout.velocities] = np.eye(n)
     matrix[layout.velocities] = solve_with_mass(mass, right, divide_diagonal)
     for wheel in range(2):
-        height, rate = layout.road_height(wheel), layout.road_rate(wheel)
-        matrix[height, rate] = 1.0
-        matrix[rate, layout.road_curvature(wheel)] = 1.0
+        for order in range(layout.road_degree):  # (d^k r / dt^k)' = d^(k+1) r / dt^(k+1)
+            matrix[layout.road_derivative(wheel, order),
+                   layout.road_derivative(wheel, order + 1)] = 1.0
     if layout.forcing:
         matrix[layout.forcing_data, layout.forcing_data] = system.extra_forcing.generator
     return matrix

@@ -157,7 +157,7 @@ def _augmented_history(result, layout):
     z[:, layout.positions] = result.coordinates
     z[:, layout.velocities] = result.velocities
     z[:, layout.constant] = 1.0
-    road = result.scenario.profile.samples(times)  # (2, 3, K), right limits
+    road = result.scenario.profile.samples(times)  # (2, d + 1, K), right limits
     layout.set_road(z, road.transpose(0, 2, 1))
     return z
 
@@ -283,7 +283,7 @@ def energy_balance(result):
     if result.coordinates.shape[1] != system.size:
         raise ParameterError("result", "without road histories",
                              "a result of simulate(..., full_history=True)")
-    layout = AugmentedLayout(system.size)
+    layout = AugmentedLayout(system.size, road_degree=result.scenario.profile.road_degree)
     scaled = _scaled_matrices(system)
     energy_form = _energy_form(system, layout, scaled)
     steps = _ExactSteps(system, _power_forms(system, layout, scaled))

@@ -33,6 +33,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .profiles.base import taylor_road
+
 
 def kink_rate_jumps(profile, end):
     """Kinks up to ``end`` and the jump ``r'(t+) - r'(t-)`` of each wheel's road rate there.
@@ -55,7 +57,7 @@ def kink_rate_jumps(profile, end):
     # for all: the samples of a profile are its polynomials, element by element)
     previous = np.concatenate([[0.0], kinks[:-1]])
     before = profile.samples(previous) if kinks.size else np.zeros((2, 3, 0))
-    left = before[:, 1] + before[:, 2] * (kinks - previous)
+    _, left, _ = taylor_road(before, kinks - previous)
     jumps = (profile.samples(kinks)[:, 1] - left).T if kinks.size else np.zeros((0, 2))
     return kinks, np.ascontiguousarray(jumps)
 

@@ -163,7 +163,9 @@ class CoupledSystem:
         tyre vectors, coefficients and gravity load, the contact states and
         the road model's name and description: two systems with the same
         fingerprint have the same matrices in every contact state, bit for
-        bit. The run controls and the road profile are not part of it.
+        bit. The run controls and the road profile are not part of it, but
+        for the profile's degree (:attr:`~galerkin.profiles.RoadProfile.road_degree`)
+        when it is not 2: it sizes the augmented matrices.
         :mod:`galerkin.setup_cache` keys shared set-up work on it.
         """
         if self._fingerprint is None:
@@ -183,6 +185,9 @@ class CoupledSystem:
                 digest.update(self.extra_forcing.digest().encode())
                 for state in self.states:
                     digest.update(np.ascontiguousarray(self.extra_matrix(state)).tobytes())
+            degree = self.scenario.profile.road_degree
+            if degree != 2:  # the augmented matrices' size (only then: today's digests stay)
+                digest.update(f"road degree {degree}".encode())
             self._fingerprint = digest.hexdigest()
         return self._fingerprint
 

@@ -23,7 +23,7 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 DURATIONS = {"paper": None, "single_track_bump": None, "speed_bump": None,
              "speed_table": None, "pothole": None, "iso8608_class_c": 2.0, "measured": 3.0,
-             "smooth_bump": None}
+             "smooth_bump": None, "enveloped_bump": None}
 """Every example and the shortened duration of its test run (None: as written), s."""
 
 

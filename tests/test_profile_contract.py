@@ -12,8 +12,9 @@ sequence its features) takes the values of :data:`EXAMPLE_VALUES`.
   allowed values, giving the declared defaults equals leaving them out;
 * the road: shapes, sorted finite kinks, level at ``t = 0``, finite samples
   at every kink and just before it, the Taylor data at each kink predict the
-  road up to the next one, the vectorised evaluations agree with the scalar
-  one, heights in distance agree with heights in time;
+  road up to the next one (a polynomial of the profile's ``road_degree``;
+  features also seen through a tyre's contact length, cubic for curved
+  ones), the vectorised evaluations agree with the scalar one, heights in distance agree with heights in time;
 * what the scenario's checks and the resolution guard ask: the scenario
   validates, event durations are positive, implied quantities name inputs
   of the scenario;
@@ -123,24 +124,28 @@ def check_file_format(profile, name):
 def check_road(profile, duration):
     kinks = profile.kink_times()
     assert kinks == sorted(kinks) and all(math.isfinite(t) and t > 0.0 for t in kinks)
-    assert profile.polynomial(0.0).shape == (2, 3)
+    assert profile.road_degree in (2, 3)
+    width = profile.road_degree + 1  # r, r', r'' (and r''' on a cubic road)
+    assert profile.polynomial(0.0).shape == (2, width)
     np.testing.assert_array_equal(profile.polynomial(0.0)[:, 0], [0.0, 0.0])
     instants = np.array([0.0] + kinks + list(np.nextafter(kinks, 0.0)))
     assert np.all(np.isfinite(profile.samples(instants)))
     # the Taylor data at each kink are the road up to the next one
     ends = [0.0] + [t for t in kinks if t < duration] + [duration]
     for a, b in zip(ends[:-1], ends[1:]):
-        r, rate, curvature = np.moveaxis(profile.polynomial(a), 1, 0)
+        taylor = np.zeros((2, 4))
+        taylor[:, :width] = profile.polynomial(a)
+        r, rate, curvature, third = (column[:, None] for column in np.moveaxis(taylor, 1, 0))
         tau = np.linspace(0.0, b - a, 6)[:-1]
         data = profile.samples(a + tau)
-        np.testing.assert_allclose(data[:, 0], r[:, None] + rate[:, None] * tau
-                                   + 0.5 * curvature[:, None] * tau**2, rtol=0, atol=HEIGHT_TOL)
-        np.testing.assert_allclose(data[:, 1], rate[:, None] + curvature[:, None] * tau,
+        np.testing.assert_allclose(data[:, 0], r + rate * tau + 0.5 * curvature * tau**2
+                                   + third * tau**3 / 6.0, rtol=0, atol=HEIGHT_TOL)
+        np.testing.assert_allclose(data[:, 1], rate + curvature * tau + 0.5 * third * tau**2,
                                    rtol=0, atol=RATE_TOL)
     # the evaluations agree with one another
     times = np.linspace(0.0, duration, 257)
     data = profile.samples(times)
-    assert data.shape == (2, 3, times.size)
+    assert data.shape == (2, width, times.size)
     scalar = np.stack([profile.polynomial(float(t)) for t in times], axis=-1)
     np.testing.assert_allclose(data, scalar, rtol=0, atol=HEIGHT_TOL)
     np.testing.assert_allclose(profile.height(times), data[:, 0], rtol=0, atol=HEIGHT_TOL)
@@ -204,7 +209,8 @@ def test_every_feature_kind_keeps_the_contract(name):
     check_feature(feature, name)
     for profile in (FeatureSequence((feature,)), FeatureSequence((feature,), speed=7.5),
                     FeatureSequence((feature, feature.replace(track="left"),
-                                     feature.replace(position=feature.position + 0.3)))):
+                                     feature.replace(position=feature.position + 0.3))),
+                    FeatureSequence((feature,), envelope_length=0.25)):  # seen by a tyre
         check_file_format(profile, "features")
         check_road(profile, duration=3.0)
         check_questions(profile)

@@ -48,7 +48,7 @@ from galerkin.contact import verifying_value
 from galerkin.errors import ParameterError
 from galerkin.integrators import Switch, separation_intervals
 from galerkin.road_models import build_road
-from galerkin.profiles import WHEELS
+from galerkin.profiles import WHEELS, taylor_road
 from galerkin.static import static_state
 from galerkin.system import CoupledSystem
 
@@ -243,8 +243,7 @@ def vehicle_only_reference(scenario, rtol=1e-11):
     def rhs(t, x, start, poly):
         ub, pb, uc, pc, dub, dpb, duc, dpc = x
         tau = t - start  # the road is evaluated on its piece, never across a jump
-        r = poly[:, 0] + poly[:, 1] * tau + 0.5 * poly[:, 2] * tau**2
-        dr = poly[:, 1] + poly[:, 2] * tau
+        r, dr, _ = taylor_road(poly, tau)
         acc_ub = (-2 * ct * dub + 2 * ct * duc - 2 * kt * ub + 2 * kt * uc - v.body_mass * g) \
             / v.body_mass
         acc_pb = (-2 * ct * c * c * (dpb - dpc) - 2 * kt * c * c * (pb - pc)) / v.body_roll_inertia
@@ -329,8 +328,7 @@ class _RoadPiece:
         """``(r_j, r_j')`` under both wheels at ``t`` in this piece, m and m/s."""
         tau = t - self.start
         taylor = self.taylor
-        height = taylor[:, 0] + taylor[:, 1] * tau + 0.5 * taylor[:, 2] * tau**2
-        rate = taylor[:, 1] + taylor[:, 2] * tau
+        height, rate, _ = taylor_road(taylor, tau)
         return height, rate
 
 

@@ -2,12 +2,14 @@
 
 Between two events - a jump of a road slope (known in advance) or a contact
 switch (located) - the coupled system is linear and time-invariant and the
-road heights are quadratic in time. Augmenting the state with the road's
-Taylor data makes it autonomous:
+road heights are quadratic in time (cubic on an enveloped road with curved
+features). Augmenting the state with the road's Taylor data makes it autonomous:
 
     z = [q, q', 1, r_1, r_1', r_1'', r_2, r_2', r_2''],   z' = A(s) z,
 
-with ``(r_j'')' = 0`` (the layout and ``A(s)``: :mod:`galerkin.augmented`).
+with ``(r_j'')' = 0``, or with ``r_j'''`` appended to each wheel's data and
+``(r_j''')' = 0`` on a cubic road (the layout, which takes the profile's
+``road_degree``, and ``A(s)``: :mod:`galerkin.augmented`).
 So ``z(t + tau) = expm(A(s) tau) z(t)`` exactly. Two propagators form it
 (option ``propagation``):
 
@@ -426,7 +428,8 @@ class EventExact(Integrator):
                 and len(kinks) >= MIN_BATCH:
             batcher = KinkBatcher(
                 self, np.where(on_the_grid, nearest, -1).astype(np.int64),
-                np.ascontiguousarray(road_data[:, :, 1:].transpose(2, 0, 1).reshape(-1, 6)),
+                np.ascontiguousarray(road_data[:, :, 1:].transpose(2, 0, 1)
+                                     .reshape(-1, 2 * road_data.shape[1])),
                 last, MAX_CHUNK)
         z = np.zeros(m)
         z[self.layout.positions] = self.initial.coordinates

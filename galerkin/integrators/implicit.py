@@ -44,6 +44,7 @@ import scipy.sparse.linalg as spla
 
 from ..cost import IntegratorCost
 from ..errors import ParameterError
+from ..profiles.base import taylor_road
 from ..resolution import step_decision
 from .base import Integrator
 from .common import ContactTracker, Progress
@@ -204,8 +205,7 @@ class EventImplicit(Integrator):
     # -- dynamics -----------------------------------------------------------
     def _road(self, polynomial, tau):
         """Road heights and rates ``tau`` after the polynomial's origin."""
-        height = polynomial[:, 0] + polynomial[:, 1] * tau + 0.5 * polynomial[:, 2] * tau**2
-        rate = polynomial[:, 1] + polynomial[:, 2] * tau
+        height, rate, _ = taylor_road(polynomial, tau)
         return height, rate
 
     def _acceleration(self, state, q, v, polynomial, tau, origin=0.0):
@@ -226,8 +226,7 @@ class EventImplicit(Integrator):
     def _verifying(self, q, v, a, polynomial, tau):
         """``Qbar`` and its rate for every wheel."""
         system = self.system
-        height, rate = self._road(polynomial, tau)
-        curvature = polynomial[:, 2]
+        height, rate, curvature = taylor_road(polynomial, tau)
         g = system.tyre_gradient
         values = system.tyre_stiffness * (g @ q + height) + system.tyre_damping * (g @ v + rate)
         rates = system.tyre_stiffness * (g @ v + rate) + system.tyre_damping * (g @ a + curvature)
@@ -376,13 +375,12 @@ class EventImplicit(Integrator):
         system = self.system
         g = system.tyre_gradient.T
         tau = np.asarray(taus)[:, None]
-        height = polynomial[:, 0] + polynomial[:, 1] * tau + 0.5 * polynomial[:, 2] * tau**2
-        rate = polynomial[:, 1] + polynomial[:, 2] * tau
+        height, rate, curvature = taylor_road(polynomial, tau)
         deflection_rate = vs @ g + rate
         values = system.tyre_stiffness * (qs @ g + height) \
             + system.tyre_damping * deflection_rate
         rates = system.tyre_stiffness * deflection_rate \
-            + system.tyre_damping * (accelerations @ g + polynomial[:, 2])
+            + system.tyre_damping * (accelerations @ g + curvature)
         return values, rates
 
     def _first_switch(self, tracker, start, end, polynomial, tau, step):

@@ -37,6 +37,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 
+from ..profiles.base import taylor_road
+
 try:  # the compiled kernel behind ``csr_matrix @ vector``, without its Python wrapper
     from scipy.sparse._sparsetools import csr_matvec as _csr_matvec
 except ImportError:  # pragma: no cover - a scipy that moved it: the public product
@@ -251,8 +253,7 @@ class AlphaSteps:
         """``rho = k_L r + c_L r'`` per wheel at road times ``taus`` (s), shape (k, 2)."""
         system = self.system
         tau = np.asarray(taus, dtype=float)[:, None]
-        height = polynomial[:, 0] + polynomial[:, 1] * tau + 0.5 * polynomial[:, 2] * tau**2
-        rate = polynomial[:, 1] + polynomial[:, 2] * tau
+        height, rate, _ = taylor_road(polynomial, tau)
         return system.tyre_stiffness * height + system.tyre_damping * rate
 
     def advance(self, state, q, v, a, polynomial, taus, origin=0.0):
@@ -263,7 +264,7 @@ class AlphaSteps:
         state : tuple of int
         q, v, a : ndarray, shape (n,)
             Start state (coordinates, rates, accelerations).
-        polynomial : ndarray, shape (2, 3)
+        polynomial : ndarray, shape (2, d + 1)
             Road Taylor data at its origin (:meth:`RoadProfile.polynomial`).
         taus : ndarray, shape (count,)
             Road time of each step's start, s after the polynomial's origin

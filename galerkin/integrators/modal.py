@@ -308,7 +308,7 @@ def modal_form(system, state, matrix):
         left[:, poly] = np.linalg.solve(mu[:, None, None] * eye - shift.T[None],
                                         forcing[:, :, None])[:, :, 0]
     else:
-        # the road data's shift is nilpotent (N^3 = 0): the series ends
+        # the road data's shift is nilpotent (N^(d+1) = 0, d the road's degree): the series ends
         term = forcing / mu[:, None]
         total = term.copy()
         for _ in range(shift.shape[0]):

@@ -22,7 +22,7 @@ Adding a profile kind is one module (a :class:`RoadProfile` dataclass) and one
 """
 
 from .base import (LINEAR, PAPER_SPEED, PARABOLA, QUADRATIC, TRACKS, WHEELS, Feature, FlatRoad,
-                   RoadProfile)
+                   RoadProfile, taylor_road)
 from .bumps import ParabolicBumps
 from .features import Bump, FeatureProfile, FeatureSequence, Table
 from .iso8608 import ISO8608Profile
@@ -32,7 +32,7 @@ from .registry import FEATURE_KINDS, PROFILE_KINDS
 from .sampled import PiecewiseLinearTracks, SampledProfile
 
 __all__ = ["RoadProfile", "Feature", "FlatRoad", "WHEELS", "TRACKS", "PAPER_SPEED",
-           "PARABOLA", "LINEAR", "QUADRATIC",
+           "PARABOLA", "LINEAR", "QUADRATIC", "taylor_road",
            "Bump", "Table", "FeatureProfile", "FeatureSequence", "ParabolicBumps",
            "PiecewiseLinearTracks", "SampledProfile", "MeasuredProfile", "ISO8608Profile",
            "Key", "TableKind", "PROFILE_KINDS", "FEATURE_KINDS"]

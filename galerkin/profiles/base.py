@@ -42,6 +42,41 @@ COMMON_RULES = {"height_scale": "finite", "envelope_length": "nonnegative"}
 """Rules of the same two fields; a kind's ``_rules`` ends with them."""
 
 
+def taylor_road(polynomial, tau):
+    """Height, rate and curvature ``tau`` s after the origin of Taylor data.
+
+    Parameters
+    ----------
+    polynomial : ndarray, shape (2, 3) or (2, 4)
+        ``r, dr/dt, d2r/dt2`` (and ``d3r/dt3``) per wheel at the origin
+        (:meth:`RoadProfile.polynomial`), m, m/s, m/s^2, m/s^3.
+    tau : float or ndarray
+        s after the origin (broadcast against the wheel axis last: ``(k, 1)``
+        gives ``(k, 2)``).
+
+    Returns
+    -------
+    height, rate, curvature : ndarray
+        m, m/s, m/s^2. The quadratic's terms are formed first, in one order for
+        both degrees: a quadratic road gives the same bits either way.
+
+    Examples
+    --------
+    >>> cubic = np.array([[0.0, 1.0, 0.0, 6.0], [0.0, 0.0, 0.0, 0.0]])
+    >>> [x.tolist() for x in taylor_road(cubic, 1.0)]
+    [[2.0, 0.0], [4.0, 0.0], [6.0, 0.0]]
+    """
+    height = polynomial[:, 0] + polynomial[:, 1] * tau + 0.5 * polynomial[:, 2] * tau**2
+    rate = polynomial[:, 1] + polynomial[:, 2] * tau
+    curvature = polynomial[:, 2]
+    if polynomial.shape[1] > 3:  # a road of degree 3
+        third = polynomial[:, 3]
+        height = height + third * tau**3 / 6.0
+        rate = rate + 0.5 * third * tau**2
+        curvature = curvature + third * tau
+    return height, rate, curvature
+
+
 class RoadProfile(TableKind, Record):
     """Contract for road profiles: what a profile kind implements.
 
@@ -50,11 +85,14 @@ class RoadProfile(TableKind, Record):
     * a ``speed`` field ``V`` (m/s): the vehicle has travelled ``x = V t`` at
       time ``t``;
     * :meth:`kink_times`, the sorted instants ``t > 0`` where the rate
-      ``dr/dt`` of some wheel jumps;
+      ``dr/dt`` of some wheel jumps (or, on a road of degree 3, any of its
+      first three derivatives);
     * :meth:`polynomial`, the right-limit Taylor data ``r, dr/dt, d2r/dt2``
-      at an instant. Between consecutive kinks every profile is a polynomial
-      of degree at most two in time (the event integrator propagates it
-      exactly), so the data at ``t`` give the road on ``[t, next kink)``;
+      (and ``d3r/dt3`` on a road of degree 3) at an instant. Between
+      consecutive kinks every profile is a polynomial in time of degree at
+      most :attr:`road_degree` (the event integrator propagates it exactly),
+      so the data at ``t`` give the road on ``[t, next kink)``
+      (:func:`taylor_road`);
     * height zero at ``t = 0`` for both wheels (the static state is the
       equilibrium on the even road, :mod:`galerkin.static`);
     * no field named as one of this contract's methods (``height``,
@@ -87,15 +125,22 @@ class RoadProfile(TableKind, Record):
                                         "optional": True}}
     _quiet_defaults = ("height_scale", "envelope_length")
 
+    road_degree = 2
+    """Degree of the road in time between kinks: 2 (quadratic pieces), or 3 for an
+    enveloped road with curved features (cubic pieces; the Taylor data have a fourth
+    row ``d3r/dt3``)."""
+
     def kink_times(self):
         """Sorted instants ``t > 0`` (s) where ``dr/dt`` of some wheel jumps."""
         raise NotImplementedError
 
     def polynomial(self, t):
-        """Right-limit Taylor data at ``t``: array ``(2, 3)`` of ``r, dr/dt, d2r/dt2``.
+        """Right-limit Taylor data at ``t``: array ``(2, 3)`` of ``r, dr/dt, d2r/dt2``,
+        ``(2, 4)`` with ``d3r/dt3`` on a road of :attr:`road_degree` 3.
 
-        Row ``j`` is wheel ``j``. Valid on ``[t, next kink)`` as the quadratic
-        ``r(t + tau) = r + r' tau + r'' tau^2 / 2``.
+        Row ``j`` is wheel ``j``. Valid on ``[t, next kink)`` as the polynomial
+        ``r(t + tau) = r + r' tau + r'' tau^2 / 2`` (``+ r''' tau^3 / 6``;
+        :func:`taylor_road`).
         """
         raise NotImplementedError
 
@@ -108,7 +153,8 @@ class RoadProfile(TableKind, Record):
         return self.samples(t)[:, 1]
 
     def samples(self, t):
-        """:meth:`polynomial` at many instants: shape ``(2, 3)`` or ``(2, 3, n)``."""
+        """:meth:`polynomial` at many instants: shape ``(2, d + 1)`` or ``(2, d + 1, n)``
+        (``d``: :attr:`road_degree`)."""
         if np.ndim(t) == 0:
             return self.polynomial(float(t))
         return np.stack([self.polynomial(float(ti)) for ti in np.asarray(t)], axis=-1)
@@ -243,5 +289,6 @@ class Feature(TableKind, Record):
 
 
 __all__ = ["RoadProfile", "Feature", "FlatRoad", "WHEELS", "TRACKS", "PAPER_SPEED",
+           "taylor_road",
            "COMMON_UNITS", "COMMON_RULES",
            "PARABOLA", "LINEAR", "QUADRATIC"]

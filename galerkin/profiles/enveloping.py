@@ -23,17 +23,25 @@ so ``r_a`` is C1 and piecewise quadratic, its knots at ``X_i - a/2`` (the
 curvature jumps by ``+D_i / a``) and ``X_i + a/2`` (by ``-D_i / a``): no slope
 jumps, so no tyre-force steps. With ``a = k dx`` on equal samples the two
 families coincide (``X_i + a/2 = X_(i+k) - a/2``): one knot per sample, still
-equally spaced (for odd ``k`` at the samples' midpoints). Curved features (a
-parabola) would give cubic pieces where the window straddles a curvature jump:
-those are refused (:class:`~galerkin.profiles.features.FeatureProfile`).
+equally spaced (for odd ``k`` at the samples' midpoints).
+
+On a piecewise-quadratic road (curved features: a parabola, the smooth shapes)
+the same reasoning one derivative up gives ``r_a''' = (r''(x + a/2) -
+r''(x - a/2)) / a``: ``r_a`` is piecewise *cubic* where the window straddles
+a curvature jump, its knots at ``X_i -+ a/2`` for every break ``X_i``; C1,
+and C2 where the road's slope is continuous. The event integrator propagates
+it exactly with a fourth road datum per wheel, ``r'''`` (the profile's
+``road_degree`` 3, :mod:`galerkin.augmented`).
 
 :class:`EnvelopedTracks` is the enveloped road of a
-:class:`~galerkin.profiles.sampled.PiecewiseLinearTracks`, with its interface.
-Its heights are exact: the window's integral is the sum of the exact
-(trapezoid) integrals of the straight pieces it overlaps, local to the window
-(no running sum along the road); the level continuation before the first
-sample and after the last is included. Like every profile it starts at
-height 0 (the static state): ``r_a(0)`` is subtracted.
+:class:`~galerkin.profiles.sampled.PiecewiseLinearTracks`, with its interface;
+:class:`EnvelopedPieces` that of piecewise-quadratic tracks, the features of
+a :class:`~galerkin.profiles.features.FeatureProfile` with a curved piece.
+Both give exact heights: the window's integral is the sum of the exact
+integrals of the pieces it overlaps (a trapezoid for a straight one), local to
+the window (no running sum along the road); the level continuation before the
+first sample or break and after the last is included. Like every profile they
+start at height 0 (the static state): ``r_a(0)`` is subtracted.
 
 >>> from galerkin.profiles.sampled import PiecewiseLinearTracks
 >>> step = PiecewiseLinearTracks([1.0, 1.1], [[0.0, 0.1], [0.0, 0.0]], speed=1.0)
@@ -49,33 +57,26 @@ from __future__ import annotations
 import numpy as np
 
 
-class EnvelopedTracks:
-    """The moving average over ``length`` m of piecewise-linear tracks (module docstring).
+class _MovingAverage:
+    """What both enveloped roads share: their knots, kinks, level end and heights.
 
-    Parameters
-    ----------
-    tracks : PiecewiseLinearTracks
-    length : float
-        ``a``, the contact length, m (> 0).
+    A subclass sets ``length``, ``speed`` and ``_x`` (the breaks, m), provides
+    ``_average(at)`` and calls :meth:`_place_knots` at the end of its set-up.
     """
 
-    def __init__(self, tracks, length):
-        a = float(length)
-        assert a > 0.0
-        x, h = tracks.distances, tracks.heights
-        self.length, self.speed, self.distances = a, tracks.speed, x
-        self._x, self._h = x, h
-        self._slopes = np.diff(h, axis=1) / np.diff(x)                   # (2, n - 1)
-        slope = np.concatenate([np.zeros((2, 1)), self._slopes, np.zeros((2, 1))], axis=1)
-        jumps = np.diff(slope, axis=1)                                    # (2, n): at X_i
+    def _place_knots(self, jumps):
+        """The knots ``X_i -+ a/2`` of the breaks ``X_i`` where some row of ``jumps``
+        (shape (k, breaks): a derivative's right limit less its left) is non-zero, with
+        ``-jumps`` at ``X_i + a/2``; then ``r_a(0)``, subtracted from every height."""
+        x, a = self._x, self.length
         knots = np.concatenate([x - 0.5 * a, x + 0.5 * a])
         order = np.argsort(knots, kind="stable")
         knots = knots[order]
-        changes = np.concatenate([jumps, -jumps], axis=1)[:, order]      # curvature jumps
+        changes = np.concatenate([jumps, -jumps], axis=1)[:, order]
         # coincident knots (a = k dx) are one: within a billionth of the least spacing
         keep = np.concatenate([[True], np.diff(knots) > 1e-9 * float(np.min(np.diff(x)))])
         groups = np.cumsum(keep) - 1
-        merged = np.zeros((2, groups[-1] + 1))
+        merged = np.zeros((changes.shape[0], groups[-1] + 1))
         np.add.at(merged, (slice(None), groups), changes)
         live = (merged != 0.0).any(axis=0)
         self.knots = knots[keep][live]
@@ -90,8 +91,39 @@ class EnvelopedTracks:
         return float(self._x[-1] + 0.5 * self.length)
 
     def kink_times(self):
-        """Instants ``t > 0`` (s) of the knots, where some track's curvature jumps."""
+        """Instants ``t > 0`` (s) of the knots, where some track's curvature (or, on
+        cubic pieces, its height, slope or third derivative) jumps."""
         return list(self._kinks)
+
+    def heights_at(self, distances):
+        """``(2, n)`` heights of the enveloped road at travelled ``distances`` (m)."""
+        return self._average(np.atleast_1d(np.asarray(distances, dtype=float)))
+
+
+class EnvelopedTracks(_MovingAverage):
+    """The moving average over ``length`` m of piecewise-linear tracks (module docstring).
+
+    Quadratic pieces: Taylor data ``r, r', r''`` (:attr:`degree` 2).
+
+    Parameters
+    ----------
+    tracks : PiecewiseLinearTracks
+    length : float
+        ``a``, the contact length, m (> 0).
+    """
+
+    degree = 2
+    """Degree of the pieces in time."""
+
+    def __init__(self, tracks, length):
+        a = float(length)
+        assert a > 0.0
+        x, h = tracks.distances, tracks.heights
+        self.length, self.speed, self.distances = a, tracks.speed, x
+        self._x, self._h = x, h
+        self._slopes = np.diff(h, axis=1) / np.diff(x)                   # (2, n - 1)
+        slope = np.concatenate([np.zeros((2, 1)), self._slopes, np.zeros((2, 1))], axis=1)
+        self._place_knots(np.diff(slope, axis=1))                        # slope jumps at X_i
 
     def _road(self, u):
         """Height and right-limit slope of the piecewise-linear road at ``u`` (n,): (2, n) each."""
@@ -136,9 +168,120 @@ class EnvelopedTracks:
         data[:, 2] = self.speed ** 2 * (ahead_slope - behind_slope) / self.length
         return data
 
-    def heights_at(self, distances):
-        """``(2, n)`` heights of the enveloped road at travelled ``distances`` (m)."""
-        return self._average(np.atleast_1d(np.asarray(distances, dtype=float)))
+
+class EnvelopedPieces(_MovingAverage):
+    """The moving average over ``length`` m of piecewise-quadratic tracks (module docstring).
+
+    The tracks are polynomials of degree <= 2 in the distance between ``breaks``
+    ``X_0 < .. < X_m`` and level before ``X_0`` (at the first piece's height) and
+    after ``X_m`` (at the last piece's end): the roads of features
+    (:class:`~galerkin.profiles.features.FeatureProfile`), curved pieces included.
+    The result is piecewise cubic, its knots at ``X_i -+ a/2`` wherever the height,
+    slope or curvature jumps at ``X_i``; Taylor data up to ``d3r_a/dt3``
+    (:attr:`degree` 3).
+
+    Parameters
+    ----------
+    breaks : ndarray, shape (m + 1,)
+        Increasing distances ``X_i``, m.
+    coefficients : ndarray, shape (2, m, 3)
+        Per track and piece ``c_0, c_1, c_2`` of ``r = c_0 + c_1 xi + c_2 xi^2`` with
+        ``xi = x - X_i`` (m, 1, 1/m).
+    speed : float
+        ``V``, m/s.
+    length : float
+        ``a``, the contact length, m (> 0).
+
+    Examples
+    --------
+    A parabola ``xi (1 - xi)`` on ``[1, 2]`` m seen through 0.2 m: cubic where the
+    window straddles an end.
+
+    >>> road = EnvelopedPieces([1.0, 2.0], [[[0.0, 1.0, -1.0]], [[0.0, 0.0, 0.0]]],
+    ...                        speed=1.0, length=0.2)
+    >>> [round(t, 12) for t in road.kink_times()]
+    [0.9, 1.1, 1.9, 2.1]
+    >>> road.samples(np.array([1.5]))[0, :, 0].round(6).tolist()   # r, r', r'', r'''
+    [0.246667, 0.0, -2.0, 0.0]
+    """
+
+    degree = 3
+    """Degree of the pieces in time: Taylor data ``r, r', r'', r'''``."""
+
+    def __init__(self, breaks, coefficients, speed, length):
+        a = float(length)
+        assert a > 0.0
+        x = np.asarray(breaks, dtype=float)
+        c = np.asarray(coefficients, dtype=float)
+        assert x.ndim == 1 and x.size >= 2 and np.all(np.diff(x) > 0.0)
+        assert c.shape == (2, x.size - 1, 3)
+        self.length, self.speed, self.distances = a, float(speed), x
+        self._x, self._c = x, c
+        widths = np.diff(x)
+        # r, r', r'' at each piece's start (right limits) and end (left limits)
+        starts = np.stack([c[:, :, 0], c[:, :, 1], 2.0 * c[:, :, 2]], axis=1)   # (2, 3, m)
+        ends = np.stack([c[:, :, 0] + (c[:, :, 1] + c[:, :, 2] * widths) * widths,
+                         c[:, :, 1] + 2.0 * c[:, :, 2] * widths,
+                         2.0 * c[:, :, 2]], axis=1)
+        self._end_height = ends[:, 0, -1]
+        level = np.zeros((2, 3, 1))
+        before = np.concatenate([level, ends], axis=2)                          # at X_i
+        after = np.concatenate([starts, level], axis=2)
+        before[:, 0, 0] = starts[:, 0, 0]        # the levels continue the ends' heights
+        after[:, 0, -1] = ends[:, 0, -1]
+        self._place_knots((after - before).reshape(6, x.size))   # r, r', r'' jumps at X_i
+
+    def _road(self, u):
+        """Height, slope and curvature (right limits) of the tracks at ``u`` (n,):
+        (2, n) each, m, 1, 1/m."""
+        x, c = self._x, self._c
+        k = np.searchsorted(x, u + self._tol_x, side="right")  # 0 before the first break
+        piece = np.clip(k - 1, 0, x.size - 2)
+        inside = (k >= 1) & (k <= x.size - 1)
+        xi = np.where(inside, u - x[piece], 0.0)
+        c0, c1, c2 = c[:, piece, 0], c[:, piece, 1], c[:, piece, 2]
+        height = np.where(k >= x.size, self._end_height[:, None], c0 + (c1 + c2 * xi) * xi)
+        slope = np.where(inside, c1 + 2.0 * c2 * xi, 0.0)
+        return height, slope, np.where(inside, 2.0 * c2, 0.0)
+
+    def _average(self, at):
+        """``r_a`` at distances ``at`` (n,), less ``r_a(0)``: (2, n), m. The window's
+        integral is the sum of the exact integrals of the pieces it overlaps."""
+        a, x, c = self.length, self._x, self._c
+        low, high = at - 0.5 * a, at + 0.5 * a
+        first = np.searchsorted(x, low, side="right")     # breaks at or before the low end
+        last = np.searchsorted(x, high, side="left")
+        total = np.zeros((2, at.size))
+        left = low
+        for j in range(int((last - first).max(initial=0)) + 1):
+            index = first + j                 # the segment [left, right] lies in piece index-1
+            right = np.where(index < last, x[np.clip(index, 0, x.size - 1)], high)
+            piece = np.clip(index - 1, 0, x.size - 2)
+            inside = (index >= 1) & (index <= x.size - 1)
+            origin = x[piece]
+            u, w = np.where(inside, left - origin, 0.0), np.where(inside, right - origin, 0.0)
+            c0, c1, c2 = c[:, piece, 0], c[:, piece, 1], c[:, piece, 2]
+            # int_u^w (c0 + c1 xi + c2 xi^2) dxi, factored about the segment
+            mean = c0 + 0.5 * c1 * (u + w) + c2 * (u * u + u * w + w * w) / 3.0
+            mean = np.where(index <= 0, c[:, :1, 0],
+                            np.where(index >= x.size, self._end_height[:, None], mean))
+            total += mean * (right - left)
+            left = right
+        return total / a - self._offset
+
+    def samples(self, t):
+        """``(2, 4, n)`` right-limit Taylor data ``r_a`` and its first three time
+        derivatives at ``t`` (n,): m, m/s, m/s^2, m/s^3."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        at = t * self.speed
+        behind = self._road(at - 0.5 * self.length)
+        ahead = self._road(at + 0.5 * self.length)
+        data = np.empty((2, 4, t.size))
+        data[:, 0] = self._average(at)
+        for order in range(3):
+            data[:, order + 1] = self.speed ** (order + 1) * (ahead[order] - behind[order]) \
+                / self.length
+        return data
 
 
-__all__ = ["EnvelopedTracks"]
+__all__ = ["EnvelopedTracks", "EnvelopedPieces"]

@@ -31,7 +31,7 @@ from ..errors import ParameterError
 from ..records import check_finite
 from .base import (COMMON_RULES, COMMON_UNITS, LINEAR, PAPER_SPEED, PARABOLA, QUADRATIC, WHEELS,
                    Feature, RoadProfile)
-from .enveloping import EnvelopedTracks
+from .enveloping import EnvelopedPieces, EnvelopedTracks
 from .sampled import PiecewiseLinearTracks
 from .registry import FEATURE_KINDS
 
@@ -352,26 +352,27 @@ class FeatureProfile(RoadProfile):
         return _Pieces(self.features)
 
     @functools.cached_property
+    def _curved(self):
+        """True if some piece is curved (a parabola, a quadratic of non-zero curvature)."""
+        return any(piece[0] != LINEAR or (len(piece) > 5 and piece[5] != 0.0)
+                   for feature in self.features for piece in feature.pieces())
+
+    @functools.cached_property
     def _enveloped(self):
-        """The road seen through ``envelope_length`` (None for a point contact): the
-        features' straight pieces as piecewise-linear tracks, then their moving average
-        (:mod:`galerkin.profiles.enveloping`). A curved piece would make it cubic where
-        the window straddles a curvature jump, beyond the event integrator's quadratic
-        pieces: refused."""
+        """The road seen through ``envelope_length`` (None for a point contact), the
+        moving average of the features (:mod:`galerkin.profiles.enveloping`): of their
+        straight pieces as piecewise-linear tracks (quadratic pieces), or, with a curved
+        piece, of the piecewise quadratic tracks (cubic pieces, :attr:`road_degree` 3)."""
         if self.envelope_length == 0.0:
             return None
-        curved = [f for f in self.features
-                  if any(piece[0] != LINEAR or (len(piece) > 5 and piece[5] != 0.0)
-                         for piece in f.pieces())]
-        if curved:
-            raise ParameterError(
-                "profile.envelope_length", self.envelope_length,
-                "0 for a road with curved features (parabolic or smooth bumps and dips, "
-                "smooth ramps): their moving average is cubic where the contact straddles a "
-                "change of curvature, which the exact integrator does not propagate; "
-                f"{curved[0].type} at {curved[0].position:g} m is one")
         distances = np.array(sorted({0.0, *self._pieces.kink_distances()}))
         distances = distances[np.concatenate([[True], np.diff(distances) > 1e-9])]
+        if self._curved:
+            # at speed 1 the Taylor data in time are those in distance: r, dr/dx, d2r/dx2
+            # at each piece's start, its quadratic's coefficients
+            data = self._scaled(self._pieces.evaluate(distances[:-1], 1.0))
+            coefficients = np.stack([data[:, 0], data[:, 1], 0.5 * data[:, 2]], axis=-1)
+            return EnvelopedPieces(distances, coefficients, self.speed, self.envelope_length)
         if distances.size < 2:
             distances = np.array([0.0, 1.0])
         heights = self._pieces.evaluate(distances, self.speed)[:, 0]
@@ -379,6 +380,11 @@ class FeatureProfile(RoadProfile):
             heights = heights * self.height_scale
         return EnvelopedTracks(PiecewiseLinearTracks(distances, heights, self.speed),
                                self.envelope_length)
+
+    @property
+    def road_degree(self):
+        """3 for an enveloped road with curved features (cubic pieces), else 2."""
+        return 2 if self._enveloped is None else self._enveloped.degree
 
     def kink_times(self):
         if self._enveloped is not None:
@@ -398,7 +404,8 @@ class FeatureProfile(RoadProfile):
             return self.polynomial(t)
         times = np.asarray(t, dtype=float)
         if self._enveloped is not None:
-            return self._enveloped.samples(times.ravel()).reshape((2, 3) + times.shape)
+            return self._enveloped.samples(times.ravel()).reshape(
+                (2, self._enveloped.degree + 1) + times.shape)
         return self._scaled(self._pieces.evaluate(self.speed * times.ravel(), self.speed)
                             ).reshape((2, 3) + times.shape)
 
