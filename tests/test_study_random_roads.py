@@ -47,7 +47,8 @@ def test_the_force_jump_at_a_kink_is_c_L_V_times_the_slope_jump(cell):
     """The lattice model's jump F+ - F- has the variance of c_L V (s_m - s_(m-1)) exactly
     (the state is continuous at a kink): c_L^2 V^2 sum A^2/2 (4 sin^2(pi n dx) / dx)^2."""
     system, profile = cell
-    before, after, cov = lattice.kink_moments(system, profile)
+    moments = lattice.kink_moments(system, profile)
+    before, after, cov = moments.before, moments.after, moments.across
     n, amplitude, _ = spectra.road_harmonics(profile)
     slope_jump = np.sum(amplitude ** 2 / 2 * (4 * np.sin(math.pi * n * SPACING) ** 2
                                               / SPACING) ** 2)
@@ -55,7 +56,33 @@ def test_the_force_jump_at_a_kink_is_c_L_V_times_the_slope_jump(cell):
     assert before + after - 2 * cov == pytest.approx(np.full(2, expected), rel=1e-9)
 
 
-def test_jump_crossing_probability_against_quadrature_of_the_bivariate_normal():
+def test_the_force_before_the_next_kink_is_the_stationary_turn_of_the_one_before_this(cell):
+    """F(t_(m+1)-), the piece's start propagated by expm(A dT), against the stationary
+    solution's e^(i theta) F(t_m-): equal to 1e-9 of the largest force (the harmonics'
+    linear solves and one expm, each good to ~1e-13; the identity fails if the stationary
+    state or the road data of a piece were wrong)."""
+    system, profile = cell
+    before, _, before_next = lattice.harmonic_forces(system, profile)
+    n, _, _ = spectra.road_harmonics(profile)
+    turn = np.exp(2j * math.pi * n * SPACING)[:, None, None]
+    scale = np.abs(before).max()
+    assert np.abs(before_next - turn * before).max() < 1e-9 * scale
+
+
+def test_a_piece_is_shorter_than_the_force_can_turn_so_its_crossings_are_rare(cell):
+    """Within a 4.5 ms piece (40 km/h) the dynamic force barely changes: F(t_m+) and
+    F(t_(m+1)-) are correlated above 0.9 (the wheel hop's period is about 0.1 s), so a
+    crossing within a piece is far rarer than one by a jump at class C (ratio below 1e-3:
+    the study's table has 3e-6 at this speed)."""
+    system, profile = cell
+    moments = lattice.kink_moments(system, profile)
+    correlation = moments.along / np.sqrt(moments.after * moments.before)
+    assert np.all(correlation > 0.9) and np.all(correlation < 1.0)
+    cells = speed_theory(40.0, ("C",))
+    assert 0.0 < cells["C"].piece_rate < 1e-3 * cells["C"].jump_rate
+
+
+def test_crossing_probability_against_quadrature_of_the_bivariate_normal():
     """P(F- > 0 > F+) by the tail-stable integral against scipy's bivariate normal
     (at a level where both are accurate: 2 standard deviations)."""
     from scipy.stats import multivariate_normal
@@ -64,7 +91,7 @@ def test_jump_crossing_probability_against_quadrature_of_the_bivariate_normal():
     both = multivariate_normal([level, level], [[var_before, cov], [cov, var_after]])
     from scipy.special import ndtr
     expected = ndtr(-level / math.sqrt(var_after)) - both.cdf([0.0, 0.0])
-    assert lattice.jump_crossing_probability(level, var_before, var_after, cov) == \
+    assert lattice.crossing_probability(level, var_before, var_after, cov) == \
         pytest.approx(expected, rel=1e-4)
 
 

@@ -36,7 +36,7 @@ def draw_class_by_speed(figure, measured):
     speeds = np.array(levels.speeds)
     for index, road_class in enumerate(levels.classes):
         colour = f"C{index}"
-        ax.semilogy(speeds, [theory[(road_class, v)].jump_rate for v in levels.speeds], "-",
+        ax.semilogy(speeds, [theory[(road_class, v)].crossing_rate for v in levels.speeds], "-",
                     color=colour, lw=1, label=f"{road_class}: kink model")
         rates = np.array([lifted[(road_class, v)].rate.value for v in levels.speeds])
         shown = rates > 0
@@ -53,7 +53,7 @@ def draw_class_by_speed(figure, measured):
     ax.errorbar(speeds[shown], values[shown],
                 yerr=[(values - np.minimum(low, values))[shown], (high - values)[shown]],
                 fmt="k.", ms=5, label=f"{cls}: linear runs, crossings (95 %)")
-    floor = min([theory[(c, v)].jump_rate for c, v in levels.cells] + list(values[shown]))
+    floor = min([theory[(c, v)].crossing_rate for c, v in levels.cells] + list(values[shown]))
     ax.set_ylim(bottom=max(floor / 10.0, 1e-6))
     ax.set_xlabel("speed, km/h")
     ax.set_ylabel("per wheel, 1/s")

@@ -8,8 +8,8 @@ system's frequency response and nothing else (no fitted parameter):
   and of the band-limited spectrum alone;
 * Rice's rate of down-crossings of zero by the tyre force from the
   band-limited spectrum (:func:`~verification.random_roads.spectra.rice_rate`);
-* the rate of crossings by a jump at the kinks
-  (:func:`~verification.random_roads.lattice.jump_crossing_rate`);
+* the rates of crossings by a jump at the kinks and within the pieces between
+  them (:func:`~verification.random_roads.lattice.crossing_rates`);
 * the Poisson probabilities of at least one event on the stretch, either wheel.
 """
 
@@ -44,7 +44,9 @@ class CellTheory:
     rice_rate : float
         1/s per wheel, band-limited.
     jump_rate : float
-        1/s per wheel, at the kinks.
+        1/s per wheel, crossings by a jump at the kinks.
+    piece_rate : float
+        1/s per wheel, crossings within the pieces between the kinks.
     """
 
     road_class: str
@@ -54,6 +56,13 @@ class CellTheory:
     dlc_band: float
     rice_rate: float
     jump_rate: float
+    piece_rate: float
+
+    @property
+    def crossing_rate(self):
+        """1/s per wheel: every down-crossing of the kink-lattice model (at and between the
+        kinks)."""
+        return self.jump_rate + self.piece_rate
 
     def probability(self, rate):
         """``1 - exp(-2 rate T)``: at least one Poisson event on the stretch, either wheel."""
@@ -78,17 +87,17 @@ def speed_theory(speed, classes, reference="C"):
     profile = scenario.profile
     variance = float(spectra.force_variance(system, profile)[0])
     m0, m2 = (float(x[0]) for x in spectra.band_limited_moments(system, profile))
-    before, after, cov = (float(x[0]) for x in lattice.kink_moments(system, profile))
+    moments = lattice.kink_moments(system, profile)
     interval = profile.spacing / profile.speed
     cells = {}
     for road_class in classes:
         ratio = ROAD_CLASSES[road_class] / ROAD_CLASSES[reference]
+        jumps, pieces = lattice.crossing_rates(moments.scaled(ratio), interval, level)
         cells[road_class] = CellTheory(
             road_class=road_class, speed=speed, static_load=level,
             dlc=math.sqrt(variance * ratio) / level, dlc_band=math.sqrt(m0 * ratio) / level,
             rice_rate=float(spectra.rice_rate(m0 * ratio, m2 * ratio, level)),
-            jump_rate=lattice.jump_crossing_probability(
-                level, before * ratio, after * ratio, cov * ratio) / interval)
+            jump_rate=float(jumps[0]), piece_rate=float(pieces[0]))
     return cells
 
 
