@@ -10,12 +10,13 @@ JSON written as one output set - is written by :mod:`halfcar.report`
 
 from __future__ import annotations
 
+import inspect
 import sys
 import time
 
 from galerkin.registry import Registry
 
-from .study import failed_study
+from .study import ProgressLines, failed_study
 
 STUDIES = Registry("study", "--only", {
     "paper_example": "verification.study_paper_example:paper_example_study",
@@ -92,15 +93,19 @@ def load_study(key):
     return STUDIES[key]
 
 
-def run_study(key, quick=False):
+def run_study(key, quick=False, progress=None):
     """Run study ``key``; a study that raises gives its :func:`failed_study` record.
 
-    Interrupts (``KeyboardInterrupt``, SIGTERM) are not caught: they end the
-    report.
+    ``progress`` goes to a study that takes it (a ``progress`` parameter: its runs
+    are told as they end). Interrupts (``KeyboardInterrupt``, SIGTERM) are not
+    caught: they end the report.
     """
     started = time.perf_counter()
     try:
-        result = load_study(key)(quick=quick)
+        study = load_study(key)
+        told = {"progress": progress} if progress is not None and \
+            "progress" in inspect.signature(study).parameters else {}
+        result = study(quick=quick, **told)
     except Exception as error:  # noqa: BLE001 - a defect of the study: recorded, reported
         result = failed_study(key, error)
     result.seconds = time.perf_counter() - started
@@ -120,7 +125,8 @@ def run_studies(quick=False, keys=None, progress=True, stream=None):
         if progress:
             stream.write(f"[{index}/{len(keys)}] {key} ...\n")
             stream.flush()
-        result = run_study(key, quick)
+        result = run_study(key, quick, ProgressLines(stream, f"[{index}/{len(keys)}] {key}")
+                           if progress else None)
         if progress:
             if result.failed_to_run:
                 stream.write(f"[{index}/{len(keys)}] {key}: FAILED TO RUN after "

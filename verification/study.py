@@ -362,6 +362,36 @@ def failed_study(key, error):
         error={"type": kind, "message": message, "traceback": trace})
 
 
+class ProgressLines:
+    """A long study's progress as lines on ``stream``: ``label: done/total runs`` at each
+    tenth of the total (the interface of a tqdm bar that studies use: ``reset(total)``,
+    ``update(count)``).
+
+    >>> import io
+    >>> stream = io.StringIO()
+    >>> progress = ProgressLines(stream, "[3/9] roads")
+    >>> progress.reset(total=20)
+    >>> for _ in range(20):
+    ...     progress.update()
+    >>> stream.getvalue().splitlines()[:2]
+    ['[3/9] roads: 2/20 runs', '[3/9] roads: 4/20 runs']
+    """
+
+    def __init__(self, stream, label):
+        self.stream, self.label = stream, label
+        self.total, self.done, self._next = 0, 0, 1
+
+    def reset(self, total):
+        self.total, self.done, self._next = int(total), 0, 1
+
+    def update(self, count=1):
+        self.done += count
+        if self.total and self.done * 10 >= self._next * self.total:
+            self.stream.write(f"{self.label}: {self.done}/{self.total} runs\n")
+            self.stream.flush()
+            self._next = self.done * 10 // self.total + 1
+
+
 @contextlib.contextmanager
 def expected_warnings(category):
     """Collect the messages of the warnings of ``category`` raised inside, for the

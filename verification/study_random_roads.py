@@ -22,10 +22,12 @@ Two cross-checks with the spectrum:
 * **Rice.** Rice's formula from the band-limited spectrum predicts far fewer
   lift-offs than the runs show: on the piecewise-linear road the tyre force
   jumps at every sample (by ``c_L V`` times the slope jump), and nearly every
-  crossing is such a jump. The Gaussian model of the force just before and
-  after a kink (:mod:`verification.random_roads.lattice`) predicts the linear
-  system's crossing rate; the study checks that, and that the nonlinear
-  lift-off rate does not exceed it.
+  crossing is such a jump. The Gaussian model of the force on the kink
+  lattice (:mod:`verification.random_roads.lattice`: just before and after a
+  kink, the crossings by a jump; just after a kink and just before the next,
+  the crossings within a piece) predicts the linear system's crossing rate;
+  the study checks that, and that the nonlinear lift-off rate does not exceed
+  it.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ import math
 import numpy as np
 
 from .random_roads.measure import cell_statistics
-from .random_roads.plan import FULL, QUICK, REPORT, RUN_IN, SPACING, STRETCH, output_step
+from .random_roads.plan import FULL, QUICK, RUN_IN, SPACING, STRETCH, output_step
 from .random_roads.runs import run_cells
 from .random_roads.theory import speed_theory
 from .study import Check, Figure, Section, Table, merge_sections
@@ -105,10 +107,11 @@ def gd_ratio(first, second):
 # ----------------------------------------------------------------------- sections
 def introduction_section(measured, quick):
     levels = measured["levels"]
-    full = "" if levels.seeds >= FULL.seeds else (
-        f" The full-size form, {FULL.seeds} seeds per cell, is beyond the report's budget: "
-        f"`{FULL_COMMAND}` runs it (on local processes or a Dask cluster, `--dask`), and "
-        "the README quotes its committed results.")
+    full = "" if not quick else (
+        f" This is the quick form; the full report runs {FULL.seeds} seeds per cell over "
+        f"classes {', '.join(FULL.classes)}.")
+    alone = (f" `{FULL_COMMAND}` runs the study alone, with other classes, speeds or seeds, "
+             "on local processes or a Dask cluster (`--dask`).")
     text = (
         f"**Road holding on random roads.** The paper's vehicle on ISO 8608 roads of classes "
         f"{', '.join(levels.classes)} at {', '.join(f'{v:g}' for v in levels.speeds)} km/h: "
@@ -124,7 +127,7 @@ def introduction_section(measured, quick):
         "speed): the linear system whose statistics the spectrum predicts. Seed s is the same "
         "realisation in every class, scaled (common random numbers). Intervals are 95 %: "
         "percentile bootstrap over the seeds, Wilson's score interval for probabilities."
-        + full)
+        + full + alone)
     failed = measured["failed"]
     checks = (Check("random-road runs that failed", float(len(failed)), 0.0, 0.0, "",
                     "every run is a valid scenario of the paper's model",
@@ -245,16 +248,18 @@ def rice_section(measured):
         counted = linear[speed]
         nonlinear = lifted.get((levels.linear_class, speed))
         rate = counted.rate
-        z = (rate.value - predicted.jump_rate) / rate.standard_error \
+        z = (rate.value - predicted.crossing_rate) / rate.standard_error \
             if rate.standard_error > 0 else math.nan
-        rows.append([speed, predicted.rice_rate, predicted.jump_rate, rate.value,
+        rows.append([speed, predicted.rice_rate, predicted.jump_rate, predicted.piece_rate,
+                     predicted.crossing_rate, rate.value,
                      rate.standard_error, counted.events,
                      nonlinear.rate.value if nonlinear else None,
                      predicted.probability(predicted.rice_rate),
-                     predicted.probability(predicted.jump_rate),
+                     predicted.probability(predicted.crossing_rate),
                      nonlinear.probability if nonlinear else None])
         data[f"rates_{levels.linear_class}_{speed:g}"] = {
-            "rice_band": predicted.rice_rate, "kink_lattice": predicted.jump_rate,
+            "rice_band": predicted.rice_rate, "kink_lattice": predicted.crossing_rate,
+            "kink_jumps": predicted.jump_rate, "kink_pieces": predicted.piece_rate,
             "linear_monte_carlo": rate.value, "standard_error": rate.standard_error,
             "events": counted.events,
             "lift_off": nonlinear.rate.value if nonlinear else None}
@@ -263,8 +268,8 @@ def rice_section(measured):
             checks.append(Check(
                 f"class {levels.linear_class} at {speed:g} km/h: linear crossing rate - kink "
                 "model, standard errors", z, -Z_BAND, Z_BAND, "",
-                "the Gaussian model on the kink lattice predicts the crossings by a jump; "
-                "smooth crossings between samples are rarer still"))
+                "the Gaussian model on the kink lattice predicts the crossings by a jump at "
+                "the kinks and within the pieces between them"))
             if nonlinear is not None:
                 spread = math.hypot(rate.standard_error, nonlinear.rate.standard_error)
                 checks.append(Check(
@@ -285,6 +290,9 @@ def rice_section(measured):
             domain=(0.0, math.inf)))
     else:
         ratio = math.nan
+    within, fastest = max((theory[(levels.linear_class, v)].piece_rate
+                           / theory[(levels.linear_class, v)].crossing_rate, v)
+                          for v in levels.speeds)
     exact = first_lift_off_mismatches(measured)
     checks.append(Check(
         f"class {levels.linear_class}: seeds whose first lift-off on the stretch is not the "
@@ -303,9 +311,12 @@ def rice_section(measured):
         "it, by `c_L V` times the slope jump (thousands of newtons at 5 cm and the paper's "
         "62 kN s/m), while the state is continuous. Nearly every crossing is such a jump, which "
         "the band-limited spectrum cannot see (and the rate's variance `m2` of the "
-        "piecewise-linear road is infinite). The Gaussian model of the force just before and "
-        "just after a kink, from the same spectrum, the same straight lines and the same "
-        "system, predicts the linear crossing rate within its sampling error. With separation "
+        "piecewise-linear road is infinite). The Gaussian model of the force on the lattice "
+        "of kinks, from the same spectrum, the same straight lines and the same system, "
+        "predicts the linear crossing rate within its sampling error: just before and just "
+        "after a kink it gives the crossings by a jump, just after a kink and just before the "
+        f"next those within a piece (up to {100 * within:.2g} % of all in this class, at "
+        f"{fastest:g} km/h; the table's two columns). With separation "
         "the first lift-off is exactly the linear force's first crossing; after it, the wheel "
         "flies for a while, so the lift-off rate stays at or below the linear rate. The rate "
         f"is a property of the sample spacing as much as of the spectrum: it is stated for "
@@ -314,8 +325,9 @@ def rice_section(measured):
         "correlated at long wavelengths, and rough stretches bunch the crossings).")
     table = Table(
         "random_roads_rates", f"Crossing rates per wheel, class {levels.linear_class}: Rice "
-        "(band-limited), kink model, Monte Carlo",
-        ["speed, km/h", "Rice band, 1/s", "kink model, 1/s", "linear MC, 1/s",
+        "(band-limited), kink model (crossings by a jump and within pieces), Monte Carlo",
+        ["speed, km/h", "Rice band, 1/s", "kink model: jumps, 1/s",
+         "kink model: within pieces, 1/s", "kink model, 1/s", "linear MC, 1/s",
          "standard error", "crossings counted", "lift-offs MC, 1/s", "P Rice (Poisson)",
          "P kink model (Poisson)", "P lift-off MC"], rows,
         "per wheel; P: at least one event on the stretch, either wheel")
@@ -367,8 +379,12 @@ def random_roads_study(quick=False, levels=None, workers=None, dask=None, progre
     ``levels`` overrides the quick or report form (e.g.
     :data:`~verification.random_roads.plan.FULL`); ``workers``, ``dask`` and
     ``progress`` go to the sweep engine.
+    ``progress`` (a tqdm bar, or anything with ``update(count)``) is reset to the
+    study's number of runs first if it has ``reset(total)``.
     """
-    levels = levels or (QUICK if quick else REPORT)
+    levels = levels or (QUICK if quick else FULL)
+    if hasattr(progress, "reset"):
+        progress.reset(total=levels.runs)
     measured = measure(levels, workers=workers, dask=dask, progress=progress)
     return merge_sections("random_roads", "Road holding on random roads", [
         introduction_section(measured, quick), dlc_section(measured), lift_off_section(measured),
@@ -376,8 +392,8 @@ def random_roads_study(quick=False, levels=None, workers=None, dask=None, progre
 
 
 def readme_random_roads_text(report):
-    """The README's table and paragraph on road holding from ``halfcar random-roads``'s
-    ``report.json`` (the full study, :data:`~verification.random_roads.plan.FULL`)."""
+    """The README's table and paragraph on road holding from the full report's
+    ``report.json`` (its study at :data:`~verification.random_roads.plan.FULL`)."""
     import textwrap
 
     study = report["studies"]["random_roads"]
@@ -408,8 +424,8 @@ def readme_random_roads_text(report):
         return yes if all(c["passed"] for c in checks if fragment in c["name"]) else no
 
     paragraph = (
-        f"Road holding on random roads (`{FULL_COMMAND}`, `benchmarks/results/random_roads/`; "
-        f"the report's study runs {REPORT.seeds} seeds per cell): the paper's vehicle on ISO "
+        f"Road holding on random roads (the full report's `random_roads` study; `{FULL_COMMAND}` "
+        f"runs it alone, also on a Dask cluster): the paper's vehicle on ISO "
         f"8608 roads, {data['seeds_per_cell']} seeds per cell, the 100 m stretch after a 2 s "
         "run-in; each cell is P(a wheel leaves the road on the stretch) / airborne time per km "
         "(s, both wheels) / dynamic load coefficient. With separation off the Monte Carlo DLC "
@@ -422,16 +438,15 @@ def readme_random_roads_text(report):
         f"{min(r['linear_monte_carlo'] / r['rice_band'] for r in counted):.2g} to "
         f"{max(r['linear_monte_carlo'] / r['rice_band'] for r in counted):.2g} times fewer "
         "crossings than the linear runs count: nearly every crossing is a jump of the tyre "
-        "force at a sample of the piecewise-linear road, which the Gaussian model on the kink "
-        "lattice predicts "
+        "force at a sample of the piecewise-linear road (the rest, up to "
+        f"{100 * max(r['kink_pieces'] / r['kink_lattice'] for r in counted):.2g} %, fall "
+        "between two samples), and the Gaussian model on the kink lattice predicts both "
         + verdict("linear crossing rate - kink model", "within its sampling error",
                   f"closely, but not within its sampling error in every cell (up to "
-                  f"{100 * deviation:.1f} % below the runs: it counts the jumps only, and "
-                  "where the DLC nears 1 the force also crosses zero between samples)")
+                  f"{100 * deviation:.1f} % from the runs)")
         + f". {passed} of {len(checks)} checks pass; {data['runs']} runs "
         f"({data['run_seconds'] / 60:.1f} minutes of run time summed; "
-        f"{study['seconds'] / 60:.1f} minutes on this 2-core machine shared with other work, "
-        "beyond the report's budget).")
+        f"{study['seconds'] / 60:.1f} minutes of the report's time on 2 cores).")
     return "\n".join(lines) + "\n\n" + textwrap.fill(paragraph, 100, break_on_hyphens=False,
                                                       break_long_words=False)
 

@@ -1,10 +1,10 @@
 """``halfcar random-roads``: lift-off and the dynamic load on ISO 8608 roads, at full size.
 
-The report's random-road study (:mod:`verification.study_random_roads`) with
-the classes, speeds and seeds given here - by default its full form, 200
-seeds per cell, beyond the report's budget - on local worker processes or a
-Dask cluster, written as a report of its own (Markdown, ``report.json``, CSV,
-the figure) to DIR.
+The full report's random-road study (:mod:`verification.study_random_roads`)
+alone, with the classes, speeds and seeds given here - by default the full
+report's, 200 seeds per cell - on local worker processes or a Dask cluster,
+written as a report of its own (Markdown, ``report.json``, CSV, the figure) to
+DIR.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ def add_parser(commands):
     roads = add_command(
         commands, "random-roads",
         "lift-off probability, airborne time and dynamic load on ISO 8608 random roads by "
-        "class and speed, with confidence intervals (the report's study at full size)", (
+        "class and speed, with confidence intervals (the full report's study alone)", (
             "halfcar random-roads --out roads                  # 200 seeds per cell, A-E, "
             "20-100 km/h",
             "halfcar random-roads --out quick --seeds 10 --classes B,C --speeds 40,80",
@@ -80,8 +80,7 @@ def levels_from_arguments(arguments):
 
 def run(arguments):
     levels = levels_from_arguments(arguments)
-    runs = levels.seeds * len(levels.cells) + levels.linear_seeds * len(levels.speeds) \
-        + levels.scaling_seeds * len(levels.speeds)
+    runs = levels.runs
     print(f"random roads: classes {', '.join(levels.classes)} at "
           f"{', '.join(f'{v:g}' for v in levels.speeds)} km/h, {levels.seeds} seeds per cell "
           f"({runs} runs) ...", file=sys.stderr, flush=True)

@@ -69,13 +69,24 @@ class Levels:
         """``(class, speed)`` in report order: by class, then by speed."""
         return [(c, v) for c in self.classes for v in self.speeds]
 
+    @property
+    def runs(self):
+        """Runs of the study: the cells' seeds, the linear and the scaling runs.
+
+        >>> FULL.runs
+        6010
+        """
+        return (self.seeds * len(self.cells)
+                + (self.linear_seeds + self.scaling_seeds) * len(self.speeds))
+
 
 QUICK = Levels(classes=("A", "C", "E"), speeds=(20.0, 60.0, 100.0), seeds=2,
                linear_class="C", linear_seeds=24, scaling_seeds=1)
-REPORT = Levels(classes=("A", "B", "C", "D", "E"), speeds=(20.0, 40.0, 60.0, 80.0, 100.0),
-                seeds=24, linear_class="C", linear_seeds=60, scaling_seeds=2)
-FULL = dataclasses.replace(REPORT, seeds=200, linear_seeds=200)
-"""At least 200 seeds per cell (``halfcar random-roads``, beyond the report's budget)."""
+"""The quick report's form: three classes at three speeds, two seeds per cell."""
+FULL = Levels(classes=("A", "B", "C", "D", "E"), speeds=(20.0, 40.0, 60.0, 80.0, 100.0),
+              seeds=200, linear_class="C", linear_seeds=200, scaling_seeds=2)
+"""The full report's form (and ``halfcar random-roads``'s default): 200 seeds per cell,
+classes A-E at 20-100 km/h, 6010 runs."""
 
 
 def output_step(speed_kmh):
@@ -111,5 +122,5 @@ def stretch_duration(speed_kmh):
     return STRETCH / (speed_kmh / 3.6)
 
 
-__all__ = ["RUN_IN", "STRETCH", "SPACING", "MAX_STEP", "Levels", "QUICK", "REPORT", "FULL",
+__all__ = ["RUN_IN", "STRETCH", "SPACING", "MAX_STEP", "Levels", "QUICK", "FULL",
            "output_step", "cell_scenario", "stretch_duration"]
