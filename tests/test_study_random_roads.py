@@ -148,21 +148,25 @@ def test_random_roads_command_refuses_bad_input(tmp_path, capsys, extra, name):
     assert status == 2 and name in capsys.readouterr().err
 
 
-def test_readme_random_roads_text_is_the_committed_full_run():
-    """The README's random-road table and paragraph are benchmarks/results/random_roads/'s
-    report.json (the full form: at least 200 seeds per cell), as printed by
-    python benchmarks/random_roads.py --readme."""
+def test_readme_random_roads_text_is_the_committed_full_report(capsys):
+    """The README's random-road table and paragraph are those of the committed full report
+    (reports/report.json: at least 200 seeds per cell), as printed by
+    python docs/readme_random_roads.py."""
     import json
     from pathlib import Path
 
     from verification.study_random_roads import readme_random_roads_text
 
     root = Path(__file__).resolve().parents[1]
-    report = json.loads((root / "benchmarks" / "results" / "random_roads" / "report.json")
-                        .read_text())
+    report = json.loads((root / "reports" / "report.json").read_text())
     data = report["studies"]["random_roads"]["data"]
     assert data["seeds_per_cell"] >= 200 and data["linear_seeds"] >= 200
     assert data["classes"] == ["A", "B", "C", "D", "E"] and len(data["speeds_kmh"]) >= 5
     prose = " ".join((root / "README.md").read_text().split())
     assert " ".join(readme_random_roads_text(report).split()) in prose, \
-        "README random-road text: run python benchmarks/random_roads.py --readme"
+        "README random-road text: run python docs/readme_random_roads.py"
+    import runpy
+
+    script = runpy.run_path(str(root / "docs" / "readme_random_roads.py"))
+    assert script["main"]([]) == 0
+    assert capsys.readouterr().out == readme_random_roads_text(report) + "\n"

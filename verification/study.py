@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import time
 import warnings
 from dataclasses import dataclass, field, replace
 
@@ -364,29 +365,45 @@ def failed_study(key, error):
 
 class ProgressLines:
     """A long study's progress as lines on ``stream``: ``label: done/total runs`` at each
-    tenth of the total (the interface of a tqdm bar that studies use: ``reset(total)``,
-    ``update(count)``).
+    tenth of the total, at most one line per ``interval`` s (so a study shorter than that
+    prints none). It takes both forms of progress the studies tell: a tqdm bar's
+    ``reset(total)`` and ``update(count)``, and a call ``progress(done, total, ...)``.
 
     >>> import io
     >>> stream = io.StringIO()
-    >>> progress = ProgressLines(stream, "[3/9] roads")
+    >>> progress = ProgressLines(stream, "[3/9] roads", interval=0.0)
     >>> progress.reset(total=20)
     >>> for _ in range(20):
     ...     progress.update()
     >>> stream.getvalue().splitlines()[:2]
     ['[3/9] roads: 2/20 runs', '[3/9] roads: 4/20 runs']
+    >>> progress(5, 5, "a run", 0.1)
+    >>> stream.getvalue().splitlines()[-1]
+    '[3/9] roads: 5/5 runs'
     """
 
-    def __init__(self, stream, label):
-        self.stream, self.label = stream, label
+    def __init__(self, stream, label, interval=10.0):
+        self.stream, self.label, self.interval = stream, label, float(interval)
         self.total, self.done, self._next = 0, 0, 1
+        self._last = time.monotonic()
 
     def reset(self, total):
         self.total, self.done, self._next = int(total), 0, 1
 
     def update(self, count=1):
         self.done += count
-        if self.total and self.done * 10 >= self._next * self.total:
+        self._tell()
+
+    def __call__(self, done, total, *run):
+        if int(total) != self.total:
+            self.reset(total)
+        self.done = int(done)
+        self._tell()
+
+    def _tell(self):
+        if self.total and self.done * 10 >= self._next * self.total \
+                and time.monotonic() - self._last >= self.interval:
+            self._last = time.monotonic()
             self.stream.write(f"{self.label}: {self.done}/{self.total} runs\n")
             self.stream.flush()
             self._next = self.done * 10 // self.total + 1
