@@ -364,7 +364,8 @@ def _write_report(output, results, quick, command=None):
     return output.written[first:]
 
 
-def generate_report(directory=None, quick=False, keys=None, progress=True, name="directory"):
+def generate_report(directory=None, quick=False, keys=None, progress=True, name="directory",
+                    dask=None):
     """Run the studies and write the report; returns ``(results, paths)``.
 
     The location is checked and locked before any study runs (a bad one
@@ -373,7 +374,7 @@ def generate_report(directory=None, quick=False, keys=None, progress=True, name=
     :func:`report_directory`; a report in which a study failed to run goes
     to :func:`failed_report_directory` of the default instead, never over
     it. ``name`` is how the caller named the directory, for messages
-    (``"--out"``).
+    (``"--out"``); ``dask``, a scheduler address, runs the studies' sweeps there.
     """
     keys = study_keys(keys)
     default = directory is None
@@ -383,7 +384,7 @@ def generate_report(directory=None, quick=False, keys=None, progress=True, name=
     with open_output_set(directory, name=name, kind="report",
                          legacy_members=REPORT_MEMBERS) as output:
         check_no_studies_dropped(directory, keys, name)  # again, now under the lock
-        results = run_studies(quick=quick, keys=keys, progress=progress)
+        results = run_studies(quick=quick, keys=keys, progress=progress, dask=dask)
         _write_report(output, results, quick)
         if default and any(result.failed_to_run for result in results):
             output.move_to(failed_report_directory(directory), name)

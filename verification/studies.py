@@ -93,18 +93,20 @@ def load_study(key):
     return STUDIES[key]
 
 
-def run_study(key, quick=False, progress=None):
+def run_study(key, quick=False, progress=None, dask=None):
     """Run study ``key``; a study that raises gives its :func:`failed_study` record.
 
-    ``progress`` goes to a study that takes it (a ``progress`` parameter: its runs
-    are told as they end). Interrupts (``KeyboardInterrupt``, SIGTERM) are not
-    caught: they end the report.
+    ``progress`` and ``dask`` go to a study that takes them (a parameter of that
+    name): ``progress`` is told its runs as they end, ``dask`` (a scheduler address)
+    runs its sweeps on a Dask cluster (:func:`verification.sweep.run_design`).
+    Interrupts (``KeyboardInterrupt``, SIGTERM) are not caught: they end the report.
     """
     started = time.perf_counter()
     try:
         study = load_study(key)
-        told = {"progress": progress} if progress is not None and \
-            "progress" in inspect.signature(study).parameters else {}
+        taken = inspect.signature(study).parameters
+        told = {name: value for name, value in (("progress", progress), ("dask", dask))
+                if value is not None and name in taken}
         result = study(quick=quick, **told)
     except Exception as error:  # noqa: BLE001 - a defect of the study: recorded, reported
         result = failed_study(key, error)
@@ -112,11 +114,13 @@ def run_study(key, quick=False, progress=None):
     return result
 
 
-def run_studies(quick=False, keys=None, progress=True, stream=None):
+def run_studies(quick=False, keys=None, progress=True, stream=None, dask=None):
     """Run the studies (all, or ``keys``) and return their results in order.
 
     Every study runs, whatever an earlier one did: one that raises is
-    recorded as failed (:func:`run_study`).
+    recorded as failed (:func:`run_study`). With ``progress``, each study's start
+    and end and a long study's runs (:class:`~verification.study.ProgressLines`)
+    are written to ``stream`` (stderr); ``dask`` goes to the studies that take it.
     """
     stream = stream or sys.stderr
     keys = list(STUDIES) if keys is None else list(keys)
@@ -126,7 +130,7 @@ def run_studies(quick=False, keys=None, progress=True, stream=None):
             stream.write(f"[{index}/{len(keys)}] {key} ...\n")
             stream.flush()
         result = run_study(key, quick, ProgressLines(stream, f"[{index}/{len(keys)}] {key}")
-                           if progress else None)
+                           if progress else None, dask)
         if progress:
             if result.failed_to_run:
                 stream.write(f"[{index}/{len(keys)}] {key}: FAILED TO RUN after "

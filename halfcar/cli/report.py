@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 
 from verification.studies import STUDIES, run_studies, study_keys
+from verification.sweep.execute import dask_client
 
 from ..interrupt import call_interruptibly
 from ..output_set import check_output_directory, open_output_set
@@ -38,6 +39,10 @@ def add_parser(commands):
                           "reports/partial/KEYS with --only)")
     rep.add_argument("--only", nargs="+", metavar="STUDY", default=None,
                      help="run only these studies, in this order: " + ", ".join(STUDIES))
+    rep.add_argument("--dask", default=None, metavar="ADDRESS",
+                     help="run the studies' sweeps (random_roads: 6010 runs in the full "
+                          "report) on this Dask distributed scheduler (extra [dask]); the "
+                          "address is checked before any study runs")
     rep.add_argument("--quiet", action="store_true", help="no progress on stderr")
     rep.set_defaults(handler=run)
     return rep
@@ -52,11 +57,14 @@ def run(arguments):
     # child's staging is discarded here); the set is committed here
     check_output_directory(directory, "--out")
     check_no_studies_dropped(directory, keys, "--out")
+    if arguments.dask is not None:  # a scheduler that does not answer: exit 2 now, not later
+        client, _ = dask_client(arguments.dask)
+        client.close()
     with open_output_set(directory, name="--out", kind="report",
                          legacy_members=REPORT_MEMBERS) as output:
         check_no_studies_dropped(directory, keys, "--out")  # again, under the lock
         checks, not_run = call_interruptibly(staged_report, output, keys, arguments.quick,
-                                             not arguments.quiet)
+                                             not arguments.quiet, arguments.dask)
         if not_run and arguments.out is None:  # never over the default report
             directory = failed_report_directory(directory)
             output.move_to(directory, "--out")
@@ -82,7 +90,7 @@ def run(arguments):
     return 1 if failed else 0
 
 
-def staged_report(output, keys, quick, progress):
+def staged_report(output, keys, quick, progress, dask=None):
     """Run the studies ``keys`` and stage the report's files in ``output`` (an open
     OutputSet, committed by the caller).
 
@@ -93,7 +101,7 @@ def staged_report(output, keys, quick, progress):
     not_run : list of (str, str)
         ``(key, "Type: message")`` of each study that raised.
     """
-    results = run_studies(quick=quick, keys=keys, progress=progress)
+    results = run_studies(quick=quick, keys=keys, progress=progress, dask=dask)
     write_report(output, results, quick=quick)
     return ([check for result in results for check in result.checks],
             [(result.key, f"{result.error['type']}: {result.error['message']}")
