@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .augmented import as_dense
+from .augmented import AugmentedLayout, as_dense
 from .errors import ParameterError
 
 LONG_RUN_S = 600.0
@@ -201,6 +201,9 @@ class RunSizes:
         ``d = 4 + n``.
     first_order : int
         ``f = 2 d``.
+    augmented : int
+        ``m``, the augmented matrix's size: ``f + 7`` on a road of degree 2, ``f + 9``
+        on one of degree 3 (:class:`~galerkin.augmented.AugmentedLayout`).
     states : int
         ``S``, the contact states the run can reach.
     output_steps : int
@@ -214,6 +217,7 @@ class RunSizes:
     road_coordinates: int
     coupled: int
     first_order: int
+    augmented: int
     states: int
     output_steps: int
     sparse: bool
@@ -223,7 +227,10 @@ class RunSizes:
     def of(cls, system):
         """The sizes of a run of the :class:`~galerkin.system.CoupledSystem` ``system``."""
         n = int(system.size - 4)
+        augmented = AugmentedLayout(system.size,
+                                    road_degree=system.scenario.profile.road_degree).dimension
         return cls(road_coordinates=n, coupled=4 + n, first_order=2 * (4 + n),
+                   augmented=augmented,
                    states=len(system.states),
                    output_steps=max(system.scenario.run.sample_count - 1, 1),
                    sparse=bool(system.road.is_sparse), diagonal=is_diagonal(system.road))

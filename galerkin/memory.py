@@ -6,7 +6,7 @@ modes is ``N x N`` per matrix (200 MB at ``N = 5000``), and the event
 integrator's modal form of one contact state (the coupled system's
 eigenvectors, its propagators) is a few tens of such matrices; every further
 contact state the run enters adds its own. So the estimate counts
-``8 n^2``-byte matrices (``n`` the road's coordinates; ``m = f + 7`` for the
+``8 n^2``-byte matrices (``n`` the road's coordinates; ``m``, ``f + 7`` or ``f + 9``, for the
 augmented matrices of ``propagation="expm"``), phase by phase, with counts
 measured on the development machine (:data:`MEMORY_CONSTANTS`), plus the
 output histories (:func:`history_bytes`) and the process itself

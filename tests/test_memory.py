@@ -181,3 +181,20 @@ def test_a_memory_cgroup_limit_is_the_memory_available(tmp_path):
     (v1 / "memory.limit_in_bytes").write_text("9223372036854771712")
     assert cgroup_headroom("4:memory:/box\n", root=str(tmp_path)) is None
     assert cgroup_headroom("", root=str(tmp_path)) is None
+
+
+@pytest.mark.parametrize("envelope_length, degree", [(0.0, 2), (0.25, 3)])
+def test_the_estimates_size_the_augmented_matrix_the_integrator_builds(envelope_length,
+                                                                       degree):
+    """RunSizes.augmented is the size of the matrix the event integrator exponentiates:
+    f + 7 on the paper's road, f + 9 with its curved bumps enveloped (a fourth road datum
+    per wheel), so the expm estimates grow with it."""
+    from galerkin.augmented import augmented_matrix
+    from galerkin.cost import RunSizes
+
+    scenario = paper_scenario().replace(**{"profile.envelope_length": envelope_length})
+    system = CoupledSystem(scenario, build_road(scenario, "galerkin"))
+    sizes = RunSizes.of(system)
+    assert scenario.profile.road_degree == degree
+    assert sizes.augmented == augmented_matrix(system, (1, 1)).shape[0] \
+        == sizes.first_order + 1 + 2 * (degree + 1)

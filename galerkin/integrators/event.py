@@ -171,10 +171,10 @@ class EventExact(Integrator):
         """Set-up: the largest rate (the structured eigenvalues of two states, dense QR
         when small) and, in the eigenbasis, the modal form of state (1, 1), ``n^2``.
         Integration: the propagators of every reachable state (each a modal form,
-        ``n^2``, or the ``expm`` of the augmented matrix, ``(f + 7)^3``), then per output
-        step ``a + b n`` in the eigenbasis or ``a + b (f + 7)^2`` with ``expm``
+        ``n^2``, or the ``expm`` of the augmented matrix, ``m^3``), then per output
+        step ``a + b n`` in the eigenbasis or ``a + b m^2`` with ``expm``
         (constants ``event_modal_step``, ``event_expm_step``)."""
-        n, first, states, c = sizes.road_coordinates, sizes.first_order, sizes.states, constants
+        n, m, states, c = sizes.road_coordinates, sizes.augmented, sizes.states, constants
         modal = cls._modal(options, sizes)
         rate = stability_seconds(n, min(states, 2), sizes.diagonal, constants=c)
         if modal:  # set-up: the modal form of (1, 1); the others when entered
@@ -186,9 +186,9 @@ class EventExact(Integrator):
                 stepping=stepping, sizes={"propagation": "modal"})
         # each state's expm is formed when the state is entered
         a, b = c["event_expm_step"]
-        stepping = sizes.output_steps * (a + b * (first + 7)**2)
+        stepping = sizes.output_steps * (a + b * m**2)
         return IntegratorCost(setup=rate,
-                              integration=states * c["expm_per_m3"] * (first + 7)**3 + stepping,
+                              integration=states * c["expm_per_m3"] * m**3 + stepping,
                               stepping=stepping, sizes={"propagation": "expm"})
 
     @classmethod
@@ -196,12 +196,12 @@ class EventExact(Integrator):
         """The propagators of every reachable state, each kept once formed: in the
         eigenbasis ``modal_first_per_n2`` matrices of ``n x n`` for the first state and
         ``modal_state_per_n2`` for each further one; with ``expm``, ``expm_state_per_m2``
-        augmented matrices of ``m x m`` (``m = f + 7``) per state."""
+        augmented matrices of ``m x m`` (``sizes.augmented``) per state."""
         if cls._modal(options, sizes):
             n = sizes.road_coordinates
             return 8 * n**2 * (constants["modal_first_per_n2"]
                                + (sizes.states - 1) * constants["modal_state_per_n2"])
-        return 8 * sizes.states * constants["expm_state_per_m2"] * (sizes.first_order + 7)**2
+        return 8 * sizes.states * constants["expm_state_per_m2"] * sizes.augmented**2
 
     @staticmethod
     def _modal(options, sizes):
