@@ -8,6 +8,7 @@ from scipy.integrate import quad
 
 import galerkin.integrators.kink_batch as kink_batch
 from galerkin import simulate
+from galerkin.errors import ParameterError
 from galerkin.peaks import kink_rate_jumps
 from galerkin.profiles import Bump, FeatureSequence, ISO8608Profile, Table
 from galerkin.profiles.enveloping import EnvelopedPieces, EnvelopedTracks
@@ -265,3 +266,28 @@ def test_the_docs_figure_draws():
     figure = Figure(figsize=(8.0, 6.5))
     script["draw"](figure)
     assert len(figure.axes) == 3 and all(len(ax.lines) == 2 for ax in figure.axes)
+
+
+@pytest.mark.parametrize("make", [
+    lambda a: paper_scenario().replace(**{"profile.envelope_length": a}).profile,
+    lambda a: ISO8608Profile(road_class="C", seed=2, length=20.0, envelope_length=a),
+], ids=["paper-bumps", "iso"])
+@pytest.mark.parametrize("length", [1e-10, 1e-6, 9.9e-4])
+def test_a_contact_length_below_a_millimetre_is_refused_by_name(make, length):
+    """Below 1e-9 of the break spacing the two knots of a break merged and cancelled: the
+    paper's bumps through 1e-10 m had no kink left and a run gave the static load as its
+    peak force. Now any length between 0 and 1 mm is refused, naming the field."""
+    with pytest.raises(ParameterError, match=r"profile\.envelope_length .* at least 0\.001 m"):
+        make(length)
+
+
+def test_the_shortest_contact_length_keeps_both_knots_of_every_break():
+    """At 1 mm the paper's bumps keep two knots per break (8: 4 breaks of slope or
+    curvature per bump, each split in two) and the run sees the bumps' force (far above
+    the static 13.8 kN wheel load)."""
+    scenario = paper_scenario().replace(**{"profile.envelope_length": 1e-3})
+    point = paper_scenario()
+    assert len(scenario.profile.kink_times()) == 2 * len(point.profile.kink_times())
+    summary = simulate(scenario, record="summary")
+    peak = max(summary.peak_tyre_force["left"], summary.peak_tyre_force["right"])
+    assert peak > 5 * summary.static.tyre_forces[0]

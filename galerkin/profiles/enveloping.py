@@ -56,6 +56,24 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ParameterError
+
+MIN_LENGTH = 1e-3
+"""m: the shortest contact length taken (a tyre's is 0.1-0.3 m). Shorter is a point
+contact in all but round-off: its two knots per break ``a`` apart would sit within the
+integrator's tolerances of each other."""
+
+
+def checked_length(length):
+    """``length`` as a float if it is a contact length (at least :data:`MIN_LENGTH`),
+    else a ParameterError naming ``profile.envelope_length``."""
+    a = float(length)
+    if not a >= MIN_LENGTH:
+        raise ParameterError("profile.envelope_length", length,
+                             f"0 (a point contact) or a contact length of at least "
+                             f"{MIN_LENGTH:g} m (a tyre's is 0.1-0.3 m)")
+    return a
+
 
 class _MovingAverage:
     """What both enveloped roads share: their knots, kinks, level end and heights.
@@ -74,7 +92,9 @@ class _MovingAverage:
         knots = knots[order]
         changes = np.concatenate([jumps, -jumps], axis=1)[:, order]
         # coincident knots (a = k dx) are one: within a billionth of the least spacing
-        keep = np.concatenate([[True], np.diff(knots) > 1e-9 * float(np.min(np.diff(x)))])
+        # of the breaks or of the knots of one break, a
+        keep = np.concatenate([[True], np.diff(knots)
+                               > 1e-9 * min(float(np.min(np.diff(x))), a)])
         groups = np.cumsum(keep) - 1
         merged = np.zeros((changes.shape[0], groups[-1] + 1))
         np.add.at(merged, (slice(None), groups), changes)
@@ -116,8 +136,7 @@ class EnvelopedTracks(_MovingAverage):
     """Degree of the pieces in time."""
 
     def __init__(self, tracks, length):
-        a = float(length)
-        assert a > 0.0
+        a = checked_length(length)
         x, h = tracks.distances, tracks.heights
         self.length, self.speed, self.distances = a, tracks.speed, x
         self._x, self._h = x, h
@@ -209,8 +228,7 @@ class EnvelopedPieces(_MovingAverage):
     """Degree of the pieces in time: Taylor data ``r, r', r'', r'''``."""
 
     def __init__(self, breaks, coefficients, speed, length):
-        a = float(length)
-        assert a > 0.0
+        a = checked_length(length)
         x = np.asarray(breaks, dtype=float)
         c = np.asarray(coefficients, dtype=float)
         assert x.ndim == 1 and x.size >= 2 and np.all(np.diff(x) > 0.0)
