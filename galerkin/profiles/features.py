@@ -354,7 +354,7 @@ class FeatureProfile(RoadProfile):
     @functools.cached_property
     def _curved(self):
         """True if some piece is curved (a parabola, a quadratic of non-zero curvature)."""
-        return any(piece[0] != LINEAR or (len(piece) > 5 and piece[5] != 0.0)
+        return any(piece[0] == PARABOLA or (piece[0] == QUADRATIC and piece[5] != 0.0)
                    for feature in self.features for piece in feature.pieces())
 
     @functools.cached_property
@@ -452,7 +452,7 @@ class FeatureSequence(FeatureProfile):
                                  "a sequence of features (Feature instances: Bump, Table)")
         super().__post_init__()
         self._pieces  # built now: a feature that cannot be evaluated fails on construction
-        self._enveloped  # and a road that cannot be enveloped
+        self._enveloped  # and its enveloped road (a contact length too short is refused)
 
     def as_dict(self):
         """Field values; the features as dicts (JSON-ready)."""
