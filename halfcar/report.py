@@ -364,6 +364,17 @@ def _write_report(output, results, quick, command=None):
     return output.written[first:]
 
 
+def check_dask_address(address):
+    """A ParameterError naming ``--dask`` unless a Dask scheduler answers at ``address``
+    (None: nothing to check): before any study runs, not when a study reaches it."""
+    if address is not None:
+        from verification.sweep.execute import dask_client
+
+        client, owned = dask_client(address)
+        if owned:
+            client.close()
+
+
 def generate_report(directory=None, quick=False, keys=None, progress=True, name="directory",
                     dask=None):
     """Run the studies and write the report; returns ``(results, paths)``.
@@ -381,6 +392,7 @@ def generate_report(directory=None, quick=False, keys=None, progress=True, name=
     directory = report_directory(quick, keys) if default else directory
     check_output_directory(directory, name)
     check_no_studies_dropped(directory, keys, name)
+    check_dask_address(dask)
     with open_output_set(directory, name=name, kind="report",
                          legacy_members=REPORT_MEMBERS) as output:
         check_no_studies_dropped(directory, keys, name)  # again, now under the lock
@@ -391,7 +403,7 @@ def generate_report(directory=None, quick=False, keys=None, progress=True, name=
     return results, output.written
 
 
-__all__ = ["generate_report", "write_report", "report_directory", "failed_report_directory",
+__all__ = ["generate_report", "check_dask_address", "write_report", "report_directory", "failed_report_directory",
            "check_counts", "check_record", "summary_lines",
            "check_no_studies_dropped", "existing_studies", "markdown_table", "REPORT_FILE",
            "REPORT_MEMBERS"]

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import sys
 
+from verification.random_roads.plan import FULL
 from verification.studies import STUDIES, run_studies, study_keys
-from verification.sweep.execute import dask_client
 
 from ..interrupt import call_interruptibly
 from ..output_set import check_output_directory, open_output_set
-from ..report import (REPORT_FILE, REPORT_MEMBERS, check_no_studies_dropped,
+from ..report import (REPORT_FILE, REPORT_MEMBERS, check_dask_address, check_no_studies_dropped,
                       failed_report_directory, report_directory, write_report)
 from .common import add_command
 
@@ -40,8 +40,8 @@ def add_parser(commands):
     rep.add_argument("--only", nargs="+", metavar="STUDY", default=None,
                      help="run only these studies, in this order: " + ", ".join(STUDIES))
     rep.add_argument("--dask", default=None, metavar="ADDRESS",
-                     help="run the studies' sweeps (random_roads: 6010 runs in the full "
-                          "report) on this Dask distributed scheduler (extra [dask]); the "
+                     help=f"run the studies' sweeps (random_roads: {FULL.runs} runs in the "
+                          "full report) on this Dask distributed scheduler (extra [dask]); the "
                           "address is checked before any study runs")
     rep.add_argument("--quiet", action="store_true", help="no progress on stderr")
     rep.set_defaults(handler=run)
@@ -57,9 +57,7 @@ def run(arguments):
     # child's staging is discarded here); the set is committed here
     check_output_directory(directory, "--out")
     check_no_studies_dropped(directory, keys, "--out")
-    if arguments.dask is not None:  # a scheduler that does not answer: exit 2 now, not later
-        client, _ = dask_client(arguments.dask)
-        client.close()
+    check_dask_address(arguments.dask)
     with open_output_set(directory, name="--out", kind="report",
                          legacy_members=REPORT_MEMBERS) as output:
         check_no_studies_dropped(directory, keys, "--out")  # again, under the lock
