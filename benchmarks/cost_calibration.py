@@ -174,6 +174,9 @@ def fit(points):
     def first(p):
         return 2 * (4 + n(p))
 
+    # the calibration's runs are on roads of degree 2: the augmented matrix is f + 7
+    # (galerkin.cost.RunSizes.augmented; f + 9 only on an enveloped road with curved features)
+
     galerkin = chosen("galerkin full, event", "galerkin full, event, expm",
                       "galerkin full, event-implicit", "galerkin odd, paper")
     constants["qr_per_f3"] = _power_fit(chosen(DENSE_ANALYSIS),

@@ -32,11 +32,6 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
-ROAD_DATA_PER_WHEEL = 3
-"""Road Taylor data per wheel in ``z`` on a road of degree 2: height ``r_j`` (m), rate
-``r_j'`` (m/s), curvature in time ``r_j''`` (m/s^2); a road of degree ``d`` has
-``d + 1`` (:attr:`AugmentedLayout.road_data_size`)."""
-
 
 @dataclass(frozen=True)
 class AugmentedLayout:
@@ -302,6 +297,6 @@ def observation_matrix(system, matrix, columns):
     return rows
 
 
-__all__ = ["AugmentedLayout", "ROAD_DATA_PER_WHEEL", "as_dense", "compression_rows",
+__all__ = ["AugmentedLayout", "as_dense", "compression_rows",
            "solve_with_mass", "first_order_matrix", "augmented_matrix", "verifying_rows",
            "observation_matrix"]

@@ -202,8 +202,9 @@ class RunSizes:
     first_order : int
         ``f = 2 d``.
     augmented : int
-        ``m``, the augmented matrix's size: ``f + 7`` on a road of degree 2, ``f + 9``
-        on one of degree 3 (:class:`~galerkin.augmented.AugmentedLayout`).
+        ``m``, the augmented matrix's size without extra forcing: ``f + 7`` on a road
+        of degree 2, ``f + 9`` on one of degree 3
+        (:class:`~galerkin.augmented.AugmentedLayout`).
     states : int
         ``S``, the contact states the run can reach.
     output_steps : int

@@ -314,7 +314,8 @@ class IvpReference:
 
 
 class _RoadPiece:
-    """The road between two kinks: the quadratic that starts at ``start`` (s).
+    """The road between two kinks: the polynomial (quadratic, or cubic on an enveloped
+    road with curved features) that starts at ``start`` (s).
 
     Evaluated as a Taylor polynomial about its own start, so that the
     solver's trial points never see the next piece's slope.

@@ -376,9 +376,9 @@ def figure_section(measured):
 def random_roads_study(quick=False, levels=None, workers=None, dask=None, progress=None):
     """The random-road study (see the module docstring).
 
-    ``levels`` overrides the quick or report form (e.g.
-    :data:`~verification.random_roads.plan.FULL`); ``workers``, ``dask`` and
-    ``progress`` go to the sweep engine.
+    ``levels`` overrides the quick or full form (:data:`~verification.random_roads.plan.QUICK`,
+    :data:`~verification.random_roads.plan.FULL`; ``halfcar random-roads`` passes its
+    own); ``workers``, ``dask`` and ``progress`` go to the sweep engine.
     ``progress`` (a tqdm bar, or anything with ``update(count)``) is reset to the
     study's number of runs first if it has ``reset(total)``.
     """

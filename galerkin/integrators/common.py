@@ -225,9 +225,9 @@ class Recorder:
     del _history
 
     def _road_samples(self, rows):
-        """Road heights and rates under the wheels at output ``rows``: (2, 3, k)."""
+        """Road heights and rates under the wheels at output ``rows``: (2, d + 1, k)."""
         if self._road is None:
-            self._road = self.system.scenario.profile.samples(self.times)  # (2, 3, K)
+            self._road = self.system.scenario.profile.samples(self.times)  # (2, d + 1, K)
         return self._road[:, :, rows]
 
     def append(self, index, coordinates, velocities, accelerations, state):

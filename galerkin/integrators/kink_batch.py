@@ -126,8 +126,9 @@ class KinkBatcher:
         The run's integrator (its propagators, tables, tracker and recorder rules).
     indices : ndarray of int
         Internal grid index of each kink of the run, -1 for one off the grid.
-    road : ndarray (kinks, 6)
-        The road data of each kink: ``r, r', r''`` of both wheels (right limits).
+    road : ndarray (kinks, 2 (d + 1))
+        The road data of each kink: ``r, r', r''`` (and the third derivative on a road
+        of degree ``d = 3``) of both wheels (right limits).
     last : int
         Internal grid index of the run's end.
     max_chunk : int

@@ -189,7 +189,7 @@ class NewmarkPaper(Integrator):
         # a wheel starting in the air switches off at t = 0 (the run's record starts in contact)
         switches = [Switch(0.0, j, 0) for j in range(2) if state[j] == 0]
         progress = Progress("paper integrator", times.size, self.progress)
-        road = profile.samples(times)  # (2, 3, count)
+        road = profile.samples(times)  # (2, d + 1, count)
         if not self.road_rate:
             road = road.copy()
             road[:, 1] = 0.0

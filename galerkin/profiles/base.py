@@ -131,7 +131,8 @@ class RoadProfile(TableKind, Record):
     row ``d3r/dt3``)."""
 
     def kink_times(self):
-        """Sorted instants ``t > 0`` (s) where ``dr/dt`` of some wheel jumps."""
+        """Sorted instants ``t > 0`` (s) where the road of some wheel stops being one
+        polynomial: ``dr/dt`` jumps (or, on an enveloped road, a higher derivative)."""
         raise NotImplementedError
 
     def polynomial(self, t):

@@ -83,7 +83,7 @@ def harmonic_forces(system, profile):
     """The dynamic tyre forces of each road harmonic of unit height on the kink lattice
     (module docstring): ``before``, ``after``, ``before_next`` - ``F(t_m-)``, ``F(t_m+)``
     and ``F(t_(m+1)-)`` at ``m = 0`` - complex arrays [harmonic, wheel, track], N/m."""
-    layout = AugmentedLayout(system.size)
+    layout = AugmentedLayout.of(system)
     first = layout.first_order
     interval = profile.spacing / profile.speed
     propagator = la.expm(augmented_matrix(system, (1, 1)) * interval)
