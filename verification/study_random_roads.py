@@ -417,7 +417,9 @@ def readme_random_roads_text(report):
     deviation = max([abs(r["linear_monte_carlo"] / r["kink_lattice"] - 1.0) for r in missed],
                     default=0.0)
     checks = study["checks"]
-    passed = sum(check["passed"] for check in checks)
+    judged = [check for check in checks if check["kind"] != "finding"]
+    findings = len(checks) - len(judged)
+    passed = sum(check["passed"] for check in judged)
 
     def verdict(fragment, yes, no):
         """``yes`` if every check whose name holds ``fragment`` passed, else ``no``."""
@@ -444,7 +446,10 @@ def readme_random_roads_text(report):
         + verdict("linear crossing rate - kink model", "within its sampling error",
                   f"closely, but not within its sampling error in every cell (up to "
                   f"{100 * deviation:.1f} % from the runs)")
-        + f". {passed} of {len(checks)} checks pass; {data['runs']} runs "
+        + f". {passed} of {len(judged)} checks pass"
+        + (f" ({findings} finding{'s' if findings != 1 else ''} recorded beside them)"
+           if findings else "")
+        + f"; {data['runs']} runs "
         f"({data['run_seconds'] / 60:.1f} minutes of run time summed; "
         f"{study['seconds'] / 60:.1f} minutes of the report's time on 2 cores).")
     return "\n".join(lines) + "\n\n" + textwrap.fill(paragraph, 100, break_on_hyphens=False,
