@@ -5,7 +5,7 @@ The ISO 8608 class C example (``examples/iso8608_class_c.toml``: 5 cm samples at
 of the exact integrator - against the paper's 5 s example (4 kinks), in summary
 mode and with full output, interleaved in one process (CPU time, best of
 ``repeat`` rounds; warm: the set-up cache holds each system's propagators).
-Issue 24's targets: the ISO run at most 15 times the paper's in summary mode
+The targets: the ISO run at most 15 times the paper's in summary mode
 and at most 20 times with full output (the duration alone is 7 times). Also
 the same runs without kink batches (``galerkin.integrators.kink_batch``), for
 the record. Writes ``kinks.json`` to DIR (default ``benchmarks/results``);
