@@ -53,7 +53,6 @@ from dataclasses import dataclass, field
 
 from .cost import DENSE_EIGEN_LIMIT, RunSizes
 from .errors import ParameterError
-from .integrators.common import AUTO_FULL_HISTORY_SIZE
 
 MEMORY_CONSTANTS = {
     "baseline_bytes": 110 * 2**20,
@@ -144,6 +143,11 @@ def format_bytes(count):
     return f"{int(count)} B"
 
 
+AUTO_FULL_HISTORY_SIZE = 64
+"""Systems up to this many coordinates keep every coordinate's history (a larger one
+keeps the vehicle's four: the road's histories grow with its size)."""
+
+
 def history_bytes(system, full_history):
     """Bytes the output histories of a run take (the recorder's arrays and road samples)."""
     samples = system.scenario.run.sample_count
@@ -154,15 +158,36 @@ def history_bytes(system, full_history):
     return samples * (DOUBLE * (3 * stored + 6 + 12) + 2)
 
 
-def stability_bytes(system, constants=MEMORY_CONSTANTS):
-    """Bytes the eigenvalue guard holds at its peak (module docstring)."""
+def stability_bytes(system, constants=MEMORY_CONSTANTS, method="auto"):
+    """Bytes the eigenvalue guard holds at its peak (module docstring); ``method`` as
+    :func:`galerkin.stability.stability` takes it (``"dense"``: QR at any size)."""
     n = system.size - 4
     first = 2 * system.size
-    if n == 0 or first <= DENSE_EIGEN_LIMIT:
+    if n == 0 or first <= DENSE_EIGEN_LIMIT or method == "dense":
         return int(DOUBLE * constants["qr_per_f2"] * first**2)
     if system.road.is_sparse:
         return int(DOUBLE * constants["road_modes_per_n2"] * n**2)
     return int(DOUBLE * constants["structured_per_n2"] * n**2)
+
+
+def analysis_memory(system, method="auto", constants=MEMORY_CONSTANTS):
+    """Estimated peak memory of a stability analysis alone
+    (:func:`galerkin.stability.stability`): the process and the eigen-solver's part.
+
+    >>> from galerkin import paper_scenario
+    >>> from galerkin.road_models import build_road
+    >>> from galerkin.system import CoupledSystem
+    >>> scenario = paper_scenario()
+    >>> system = CoupledSystem(scenario, build_road(scenario, "galerkin"))
+    >>> estimate = analysis_memory(system)
+    >>> estimate.parts["integrator"], estimate.parts["history"], estimate.total > 100 * 2**20
+    (0, 0, True)
+    """
+    parts = dict.fromkeys(MEMORY_PARTS, 0)
+    parts["baseline"] = int(constants["baseline_bytes"])
+    parts["stability"] = stability_bytes(system, constants, method)
+    return MemoryEstimate(parts=parts, sizes={"road_coordinates": system.size - 4,
+                                              "states": len(system.states), "method": method})
 
 
 def estimate_memory(system, integrator, options=None, check_stability=True, full_history=None,
@@ -331,6 +356,6 @@ def check_run_memory(estimate, scenario, size_name, size, available=None, allow_
                         f"{what}; make {size_name} smaller, {opt_in}")
 
 
-__all__ = ["MEMORY_CONSTANTS", "MEMORY_PARTS", "MemoryEstimate", "LargeRunError",
-           "estimate_memory", "history_bytes", "stability_bytes", "available_memory",
-           "check_run_memory", "format_bytes", "peak_resident_memory", "cgroup_headroom"]
+__all__ = ["AUTO_FULL_HISTORY_SIZE", "MEMORY_CONSTANTS", "MEMORY_PARTS", "MemoryEstimate", "LargeRunError",
+           "estimate_memory", "analysis_memory", "history_bytes", "stability_bytes",
+           "available_memory", "check_run_memory", "format_bytes", "peak_resident_memory", "cgroup_headroom"]

@@ -198,3 +198,35 @@ def test_the_estimates_size_the_augmented_matrix_the_integrator_builds(envelope_
     assert scenario.profile.road_degree == degree
     assert sizes.augmented == augmented_matrix(system, (1, 1)).shape[0] \
         == sizes.first_order + 1 + 2 * (degree + 1)
+
+
+def test_a_stability_analysis_too_large_is_refused_before_any_work(monkeypatch, capsys):
+    """halfcar stability and galerkin.stability were not memory-guarded: a dense QR of a
+    large system (8 f^2 doubles at f = 2 (4 + N)) could exhaust the machine. With the
+    memory available made smaller than the process itself (the 110 MB baseline), the
+    analysis is refused naming the road's size and the opt-in; allow_large runs it."""
+    from halfcar.cli import main
+    from galerkin.stability import stability
+
+    module = importlib.import_module("galerkin.stability.analysis")
+    monkeypatch.setattr(module, "available_memory", lambda: 10 * 2**20)
+    with pytest.raises(LargeRunError) as info:
+        stability(modes=8)
+    assert (info.value.name, info.value.value) == ("modes", 8)
+    assert info.value.estimate.parts["stability"] > 0
+    assert stability(modes=8, allow_large=True).stable
+    assert main(["stability", "--road", "galerkin", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "modes = 5" in err and "--allow-large" in err, err
+    assert main(["stability", "--road", "galerkin", "--quiet", "--allow-large"]) == 0
+
+
+def test_the_dense_method_is_counted_as_dense_at_any_size():
+    """stability(method="dense") takes a QR of the whole first-order matrix even where auto
+    would take the structured method: the estimate counts that (f = 2 (4 + 400) = 808)."""
+    from galerkin.memory import analysis_memory
+
+    system = system_of(basis="full", modes=400)
+    dense = analysis_memory(system, "dense").parts["stability"]
+    auto = analysis_memory(system).parts["stability"]
+    assert dense == int(8 * MEMORY_CONSTANTS["qr_per_f2"] * 808**2) > auto

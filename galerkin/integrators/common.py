@@ -10,10 +10,8 @@ import numpy as np
 
 from ..contact import verifying_value
 from ..errors import ChatteringError, SwitchLimitError
+from ..memory import AUTO_FULL_HISTORY_SIZE
 from ..profiles import WHEELS
-
-AUTO_FULL_HISTORY_SIZE = 64
-"""Systems up to this many coordinates keep every coordinate's history."""
 
 CHATTER_COUNT = 12
 """More switches than this of one wheel within :data:`CHATTER_WINDOW` is chattering."""

@@ -22,6 +22,7 @@ import numpy as np
 
 from ..cost import CostEstimate, check_run_cost, is_diagonal, shape_seconds, stability_seconds
 from ..errors import ParameterError
+from ..memory import analysis_memory, available_memory, check_run_memory
 from ..phases import RunPhases, shown
 from ..road_models import build_road
 from ..scenario import Scenario, paper_scenario
@@ -105,7 +106,7 @@ def _analyse(system, states, method, shapes, tolerance, keep_eigenvalues):
 
 def stability(scenario=None, *, road="galerkin", separation=True, tyre_reading="centre",
               method="auto", shapes=True, tolerance=GROWTH_TOLERANCE, progress=False,
-              allow_long=False, **road_options):
+              allow_long=False, allow_large=False, **road_options):
     """Eigenvalue analysis of the coupled system, with the options of :func:`~galerkin.simulate`.
 
     Every contact state the run can reach is analysed (all four, or
@@ -115,7 +116,8 @@ def stability(scenario=None, *, road="galerkin", separation=True, tyre_reading="
     in :func:`~galerkin.simulate`. ``progress`` shows the estimate and the
     time taken on stderr when the analysis is estimated longer than a few
     seconds; ``allow_long`` runs an analysis estimated longer than
-    :data:`galerkin.cost.LONG_RUN_S`.
+    :data:`galerkin.cost.LONG_RUN_S`, ``allow_large`` one whose estimated peak memory
+    (:func:`~galerkin.memory.analysis_memory`) exceeds the memory available.
 
     Returns
     -------
@@ -128,7 +130,8 @@ def stability(scenario=None, *, road="galerkin", separation=True, tyre_reading="
         tolerance (:func:`~galerkin.stability.precision.check_guard_precision`, as in
         :func:`~galerkin.simulate`), ``method="structured"`` where the
         structured method does not apply (use ``"auto"``, which falls back to
-        ``"dense"``), and :class:`~galerkin.cost.LongRunError`.
+        ``"dense"``), :class:`~galerkin.cost.LongRunError` and
+        :class:`~galerkin.memory.LargeRunError`.
 
     Examples
     --------
@@ -143,6 +146,7 @@ def stability(scenario=None, *, road="galerkin", separation=True, tyre_reading="
     shapes = flag("shapes", shapes)
     progress = flag("progress", progress)
     allow_long = flag("allow_long", allow_long)
+    allow_large = flag("allow_large", allow_large)
     if method not in METHODS:
         raise ParameterError("method", method, "one of " + ", ".join(METHODS))
     road_model = build_road(scenario, road, **road_options)
@@ -151,6 +155,8 @@ def stability(scenario=None, *, road="galerkin", separation=True, tyre_reading="
     size_name, size = next(((name, road_model.description[name]) for name in ("modes", "elements")
                             if name in road_model.description), (None, None))
     check_run_cost(estimate, scenario, size_name, size, allow_long=allow_long)
+    check_run_memory(analysis_memory(system, method), scenario, size_name, size,
+                     available=available_memory(), allow_large=allow_large)
     check_guard_precision(system)
     phases = RunPhases(estimate.phases, shown(estimate.total, progress))
     with phases.phase("stability", f"stability analysis of {road_model.name}: "

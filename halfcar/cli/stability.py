@@ -13,8 +13,9 @@ from galerkin.stability import stability
 from galerkin.validation import check_finite_arrays
 
 from ..interrupt import call_interruptibly
-from .common import (ROAD_OPTIONS, add_allow_long, add_command, add_model_options,
-                     non_finite_path, road_options_from_arguments, scenario_from_arguments)
+from .common import (ROAD_OPTIONS, add_allow_large, add_allow_long, add_command,
+                     add_model_options, non_finite_path, road_options_from_arguments,
+                     scenario_from_arguments)
 
 
 def add_parser(commands):
@@ -39,6 +40,8 @@ def add_parser(commands):
                       help="print the results as JSON on stdout (and nothing else)")
     stab.add_argument("--quiet", action="store_true", help="no progress on stderr")
     add_allow_long(stab)
+    add_allow_large(stab, "analyse even if the estimated peak memory exceeds the memory "
+                          "available")
     stab.set_defaults(handler=run)
     return stab
 
@@ -49,7 +52,8 @@ def _stability_report(scenario, road, arguments):
                             **road_options_from_arguments(arguments, road, strict=False))
     report = stability(scenario, road=road_model, separation=not arguments.no_separation,
                        tyre_reading=arguments.tyre_reading, method=arguments.method,
-                       progress=not arguments.quiet, allow_long=arguments.allow_long)
+                       progress=not arguments.quiet, allow_long=arguments.allow_long,
+                       allow_large=arguments.allow_large)
     where = non_finite_path(report.summary())
     if where:
         check_finite_arrays(scenario, {where: [math.nan]})
