@@ -10,7 +10,7 @@ from matplotlib.figure import Figure
 from halfcar.cli import main
 from verification.random_roads import lattice, spectra
 from verification.random_roads.estimates import bootstrap, wilson_interval
-from verification.random_roads.plan import SPACING, cell_scenario
+from verification.random_roads.plan import ENVELOPE_LENGTH, SPACING, cell_scenario
 from verification.random_roads.response import tyre_force_response
 from verification.random_roads.runs import cells_spec
 from verification.random_roads.theory import linear_system, speed_theory
@@ -93,6 +93,21 @@ def test_crossing_probability_against_quadrature_of_the_bivariate_normal():
     expected = ndtr(-level / math.sqrt(var_after)) - both.cdf([0.0, 0.0])
     assert lattice.crossing_probability(level, var_before, var_after, cov) == \
         pytest.approx(expected, rel=1e-4)
+
+
+def test_the_enveloped_moments_are_the_spectral_variance_and_a_converged_rate_variance():
+    """Through 0.25 m: m0 equals the spectral integral of force_variance (its 40 images and
+    their tail) to 1e-6; m2 at 200 images is within 4e-4 of m2 at 800 (RATE_IMAGES' claim;
+    its terms fall like i^-2); at a point contact m2 is infinite and refused."""
+    scenario = cell_scenario("C", 60.0, envelope_length=ENVELOPE_LENGTH)
+    system, profile = linear_system(scenario), scenario.profile
+    m0, m2 = spectra.enveloped_moments(system, profile)
+    assert m0 == pytest.approx(spectra.force_variance(system, profile), rel=1e-6)
+    _, finer = spectra.enveloped_moments(system, profile, images=800)
+    assert np.all(np.abs(m2 / finer - 1.0) < 4e-4)
+    point = cell_scenario("C", 60.0)
+    with pytest.raises(ValueError, match="contact length"):
+        spectra.enveloped_moments(linear_system(point), point.profile)
 
 
 def test_rice_counts_one_crossing_per_period_of_a_narrow_band_process_at_its_mean():

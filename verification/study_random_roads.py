@@ -37,7 +37,8 @@ import math
 import numpy as np
 
 from .random_roads.measure import cell_statistics
-from .random_roads.plan import FULL, QUICK, RUN_IN, SPACING, STRETCH, output_step
+from .random_roads.plan import (ENVELOPE_LENGTH, FULL, QUICK, RUN_IN, SPACING, STRETCH,
+                                output_step)
 from .random_roads.runs import run_cells
 from .random_roads.theory import speed_theory
 from .study import Check, Figure, Section, Table, merge_sections
@@ -64,6 +65,8 @@ def measure(levels, workers=None, dask=None, progress=None):
         ``theory`` {(class, speed): CellTheory}; ``lifted`` {(class, speed):
         CellStatistics} (separation on); ``linear`` {speed: CellStatistics} of the
         linear class; ``scaling`` {speed: CellStatistics} of the second class;
+        ``enveloped`` {speed: CellStatistics} of the linear class through
+        :data:`~verification.random_roads.plan.ENVELOPE_LENGTH`;
         ``runs``: the CellRuns of both linear sets, by speed.
     """
     theory = {}
@@ -77,7 +80,9 @@ def measure(levels, workers=None, dask=None, progress=None):
     other = scaling_class(levels)
     scaling_runs = run_cells([(other, v) for v in levels.speeds], levels.scaling_seeds, False,
                              workers, dask, progress)
-    every = lifted_runs + linear_runs + scaling_runs
+    enveloped_runs = run_cells(linear_cells, levels.enveloped_seeds, False, workers, dask,
+                               progress, envelope_length=ENVELOPE_LENGTH)
+    every = lifted_runs + linear_runs + scaling_runs + enveloped_runs
     return {
         "levels": levels, "theory": theory, "static_load": static,
         "runs": sum(len(r.rows) for r in every),
@@ -87,7 +92,8 @@ def measure(levels, workers=None, dask=None, progress=None):
         "linear": {r.speed: cell_statistics(r, static) for r in linear_runs},
         "linear_runs": {r.speed: r for r in linear_runs},
         "scaling": {r.speed: cell_statistics(r, static) for r in scaling_runs},
-        "failed": [e for r in lifted_runs + linear_runs + scaling_runs for e in r.failed],
+        "enveloped": {r.speed: cell_statistics(r, static) for r in enveloped_runs},
+        "failed": [e for r in every for e in r.failed],
     }
 
 
@@ -124,7 +130,9 @@ def introduction_section(measured, quick):
         f"on the output grid (steps of at most 1e-4 s: {output_step(levels.speeds[0]) * 1e6:.1f} "
         f"us at {levels.speeds[0]:g} km/h). {levels.seeds} seeds per cell with separation; "
         f"class {levels.linear_class} also with separation off ({levels.linear_seeds} seeds per "
-        "speed): the linear system whose statistics the spectrum predicts. Seed s is the same "
+        "speed): the linear system whose statistics the spectrum predicts; and so again "
+        f"through a {ENVELOPE_LENGTH:g} m contact length ({levels.enveloped_seeds} seeds per "
+        "speed). Seed s is the same "
         "realisation in every class, scaled (common random numbers). Intervals are 95 %: "
         "percentile bootstrap over the seeds, Wilson's score interval for probabilities."
         + full + alone)
@@ -242,10 +250,11 @@ def rice_section(measured):
     levels, theory = measured["levels"], measured["theory"]
     linear, lifted = measured["linear"], measured["lifted"]
     rows, checks, data = [], [], {}
-    compared = []
+    compared, smooth = [], []
     for speed in levels.speeds:
         predicted = theory[(levels.linear_class, speed)]
         counted = linear[speed]
+        enveloped = measured["enveloped"][speed]
         nonlinear = lifted.get((levels.linear_class, speed))
         rate = counted.rate
         z = (rate.value - predicted.crossing_rate) / rate.standard_error \
@@ -256,13 +265,23 @@ def rice_section(measured):
                      nonlinear.rate.value if nonlinear else None,
                      predicted.probability(predicted.rice_rate),
                      predicted.probability(predicted.crossing_rate),
-                     nonlinear.probability if nonlinear else None])
+                     nonlinear.probability if nonlinear else None,
+                     predicted.rice_enveloped, enveloped.rate.value,
+                     enveloped.rate.standard_error])
         data[f"rates_{levels.linear_class}_{speed:g}"] = {
             "rice_band": predicted.rice_rate, "kink_lattice": predicted.crossing_rate,
             "kink_jumps": predicted.jump_rate, "kink_pieces": predicted.piece_rate,
             "linear_monte_carlo": rate.value, "standard_error": rate.standard_error,
             "events": counted.events,
-            "lift_off": nonlinear.rate.value if nonlinear else None}
+            "lift_off": nonlinear.rate.value if nonlinear else None,
+            "rice_enveloped": predicted.rice_enveloped,
+            "enveloped_monte_carlo": enveloped.rate.value,
+            "enveloped_standard_error": enveloped.rate.standard_error,
+            "enveloped_events": enveloped.events}
+        if enveloped.events >= MINIMUM_EVENTS:
+            smooth.append((speed, enveloped.rate.value / predicted.rice_enveloped - 1.0,
+                           (enveloped.rate.value - predicted.rice_enveloped)
+                           / enveloped.rate.standard_error))
         if counted.events >= MINIMUM_EVENTS:
             compared.append((speed, z, predicted, rate))
             checks.append(Check(
@@ -282,6 +301,7 @@ def rice_section(measured):
                     "share seeds, so this is cautious)", domain=(-math.inf, math.inf)))
     if compared:
         ratio = min(rate.value / p.rice_rate for _, _, p, rate in compared)
+        largest = max(rate.value / p.rice_rate for _, _, p, rate in compared)
         checks.append(Check(
             "band-limited Rice rate below the linear crossing rate, largest ratio Rice / "
             "crossings", max(p.rice_rate / rate.value for _, _, p, rate in compared), 0.0,
@@ -290,6 +310,21 @@ def rice_section(measured):
             domain=(0.0, math.inf)))
     else:
         ratio = math.nan
+    if smooth:
+        deviation = max(abs(d) for _, d, _ in smooth)
+        checks.append(Check(
+            f"class {levels.linear_class} through a {ENVELOPE_LENGTH:g} m contact length: Rice "
+            "(the road's moments) against the runs' crossing rate, largest relative deviation",
+            deviation, 0.0, 0.25, "",
+            "the parting's cause removed: through a contact length the road has no kinks and "
+            "the force's rate a finite variance, so Rice applies, to within a quarter against "
+            "factors at a point contact; not exactly (the road straight between samples is "
+            "cyclostationary with the sample period, Rice's formula stationary), so a "
+            "finding, not a check within the sampling error", kind="finding",
+            domain=(0.0, math.inf)))
+        data["enveloped_rice_deviation"] = deviation
+        data["enveloped_rice_z"] = [z for _, _, z in smooth]
+        by_speed = ", ".join(f"{100 * d:+.2g} % at {v:g} km/h" for v, d, _ in smooth)
     within, fastest = max((theory[(levels.linear_class, v)].piece_rate
                            / theory[(levels.linear_class, v)].crossing_rate, v)
                           for v in levels.speeds)
@@ -322,14 +357,30 @@ def rice_section(measured):
         f"is a property of the sample spacing as much as of the spectrum: it is stated for "
         f"{SPACING * 100:g} cm samples. The Poisson probability of at least one crossing "
         "overestimates the measured one where events cluster (the left and right tracks are "
-        "correlated at long wavelengths, and rough stretches bunch the crossings).")
+        "correlated at long wavelengths, and rough stretches bunch the crossings). "
+        + (f"The test of that explanation: the same linear runs with the road seen through a "
+           f"{ENVELOPE_LENGTH:g} m contact length (`profile.envelope_length`, the tyre's "
+           "enveloping: no kinks, the force's rate continuous), where Rice's formula, from the "
+           "moments of that road (the straight lines' images weighted by the window's "
+           f"`sinc^2`), comes within {100 * deviation:.2g} % of the runs' crossing rate at "
+           f"every speed with enough crossings ({by_speed}; runs against Rice) - close"
+           + (f", against {ratio:.2g} to {largest:.2g} times fewer at a point contact, "
+              if compared else ", ")
+           + "but not within the sampling error: the road straight between samples is cyclostationary (its statistics vary "
+           "with the position within a sample interval), Rice's formula is for a stationary "
+           "process, and the difference grows in the tail, where the crossings are rare. "
+           "The kink model, which takes the moments at the kinks themselves, has no such "
+           "error."
+           if smooth else ""))
     table = Table(
         "random_roads_rates", f"Crossing rates per wheel, class {levels.linear_class}: Rice "
         "(band-limited), kink model (crossings by a jump and within pieces), Monte Carlo",
         ["speed, km/h", "Rice band, 1/s", "kink model: jumps, 1/s",
          "kink model: within pieces, 1/s", "kink model, 1/s", "linear MC, 1/s",
          "standard error", "crossings counted", "lift-offs MC, 1/s", "P Rice (Poisson)",
-         "P kink model (Poisson)", "P lift-off MC"], rows,
+         "P kink model (Poisson)", "P lift-off MC",
+         f"Rice through {ENVELOPE_LENGTH:g} m, 1/s", f"MC through {ENVELOPE_LENGTH:g} m, 1/s",
+         "standard error"], rows,
         "per wheel; P: at least one event on the stretch, either wheel")
     return Section(text=text, checks=tuple(checks), tables=(table,), data=data)
 
@@ -446,6 +497,10 @@ def readme_random_roads_text(report):
         + verdict("linear crossing rate - kink model", "within its sampling error",
                   f"closely, but not within its sampling error in every cell (up to "
                   f"{100 * deviation:.1f} % from the runs)")
+        + (f". Through a {ENVELOPE_LENGTH:g} m contact length (tyre enveloping: no kinks) "
+           "Rice's formula from that road's moments comes within "
+           f"{100 * data['enveloped_rice_deviation']:.2g} % of the runs"
+           if "enveloped_rice_deviation" in data else "")
         + f". {passed} of {len(judged)} checks pass"
         + (f" ({findings} finding{'s' if findings != 1 else ''} recorded beside them)"
            if findings else "")

@@ -38,7 +38,8 @@ def add_parser(commands):
     roads.add_argument("--seeds", type=int, default=FULL.seeds,
                        help=f"realisations per cell (default {FULL.seeds})")
     roads.add_argument("--linear-seeds", type=int, default=None,
-                       help="realisations per speed with separation off (default: --seeds)")
+                       help="realisations per speed with separation off, at a point contact "
+                            "and through a contact length (default: --seeds)")
     roads.add_argument("--classes", default=",".join(FULL.classes), metavar="A,B,...",
                        help="ISO 8608 classes (default " + ",".join(FULL.classes) + ")")
     roads.add_argument("--speeds", default=",".join(f"{v:g}" for v in FULL.speeds),
@@ -75,7 +76,8 @@ def levels_from_arguments(arguments):
             raise ParameterError(name, value, "an integer from 2 to 100000")
     linear_class = "C" if "C" in classes else classes[0]
     return dataclasses.replace(FULL, classes=classes, speeds=tuple(sorted(speeds)),
-                               seeds=seeds, linear_class=linear_class, linear_seeds=linear)
+                               seeds=seeds, linear_class=linear_class, linear_seeds=linear,
+                               enveloped_seeds=linear)
 
 
 def run(arguments):

@@ -33,6 +33,9 @@ SPACING = 0.05
 study's text says why)."""
 MAX_STEP = 1e-4
 """s: the longest output step (the paper's)."""
+ENVELOPE_LENGTH = 0.25
+"""m: the contact length of the enveloped linear runs (the IRI's 250 mm moving average;
+about the chord of the paper's tyre pressed in by its static deflection)."""
 
 
 @dataclass(frozen=True)
@@ -55,6 +58,9 @@ class Levels:
     scaling_seeds : int
         Realisations per speed of a second class with separation off: the
         linear system's exact scaling with the class.
+    enveloped_seeds : int
+        Realisations per speed of the linear class with separation off, seen through
+        :data:`ENVELOPE_LENGTH`: Rice's formula where the road has no kinks.
     """
 
     classes: tuple
@@ -63,6 +69,7 @@ class Levels:
     linear_class: str
     linear_seeds: int
     scaling_seeds: int
+    enveloped_seeds: int
 
     @property
     def cells(self):
@@ -74,19 +81,20 @@ class Levels:
         """Runs of the study: the cells' seeds, the linear and the scaling runs.
 
         >>> FULL.runs
-        6010
+        7010
         """
-        return (self.seeds * len(self.cells)
-                + (self.linear_seeds + self.scaling_seeds) * len(self.speeds))
+        return (self.seeds * len(self.cells) + (self.linear_seeds + self.scaling_seeds
+                                                 + self.enveloped_seeds) * len(self.speeds))
 
 
 QUICK = Levels(classes=("A", "C", "E"), speeds=(20.0, 60.0, 100.0), seeds=2,
-               linear_class="C", linear_seeds=24, scaling_seeds=1)
+               linear_class="C", linear_seeds=24, scaling_seeds=1, enveloped_seeds=24)
 """The quick report's form: three classes at three speeds, two seeds per cell."""
 FULL = Levels(classes=("A", "B", "C", "D", "E"), speeds=(20.0, 40.0, 60.0, 80.0, 100.0),
-              seeds=200, linear_class="C", linear_seeds=200, scaling_seeds=2)
+              seeds=200, linear_class="C", linear_seeds=200, scaling_seeds=2,
+              enveloped_seeds=200)
 """The full report's form (and ``halfcar random-roads``'s default): 200 seeds per cell,
-classes A-E at 20-100 km/h, 6010 runs."""
+classes A-E at 20-100 km/h, 7010 runs."""
 
 
 def output_step(speed_kmh):
@@ -96,8 +104,9 @@ def output_step(speed_kmh):
     return interval / math.ceil(interval / MAX_STEP * (1.0 - 1e-12))
 
 
-def cell_scenario(road_class, speed_kmh, seed=1):
-    """The scenario of one run of a cell (module docstring).
+def cell_scenario(road_class, speed_kmh, seed=1, envelope_length=0.0):
+    """The scenario of one run of a cell (module docstring), the road seen through
+    ``envelope_length`` (m; 0: the paper's point contact).
 
     >>> scenario = cell_scenario("C", 60.0)
     >>> round(scenario.run.duration, 6), round(scenario.profile.length, 4)
@@ -109,7 +118,8 @@ def cell_scenario(road_class, speed_kmh, seed=1):
         raise ValueError(f"no ISO 8608 class {road_class!r}")
     speed = speed_kmh / 3.6
     profile = ISO8608Profile(road_class=road_class, seed=int(seed), speed=speed,
-                             spacing=SPACING, length=speed * RUN_IN + STRETCH)
+                             spacing=SPACING, length=speed * RUN_IN + STRETCH,
+                             envelope_length=envelope_length)
     base = paper_scenario()
     scenario = dataclasses.replace(base, name=f"random road {road_class} {speed_kmh:g} km/h",
                                    profile=profile)
@@ -122,5 +132,5 @@ def stretch_duration(speed_kmh):
     return STRETCH / (speed_kmh / 3.6)
 
 
-__all__ = ["RUN_IN", "STRETCH", "SPACING", "MAX_STEP", "Levels", "QUICK", "FULL",
+__all__ = ["RUN_IN", "STRETCH", "SPACING", "MAX_STEP", "ENVELOPE_LENGTH", "Levels", "QUICK", "FULL",
            "output_step", "cell_scenario", "stretch_duration"]

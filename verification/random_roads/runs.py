@@ -67,10 +67,11 @@ def point(road_class, speed, seed):
             "run.duration": run.duration, "run.time_step": run.time_step}
 
 
-def cells_spec(cells, seeds, separation):
+def cells_spec(cells, seeds, separation, envelope_length=0.0):
     """The ``points`` sweep of every ``(class, speed)`` of ``cells`` over seeds
-    ``1 .. seeds``, in that order (cell by cell, seed by seed)."""
-    base = cell_scenario(*cells[0])
+    ``1 .. seeds``, in that order (cell by cell, seed by seed), the roads seen through
+    ``envelope_length`` (m)."""
+    base = cell_scenario(*cells[0], envelope_length=envelope_length)
     options = {"statistics_start": RUN_IN}
     if not separation:
         options["separation"] = False
@@ -78,11 +79,14 @@ def cells_spec(cells, seeds, separation):
     return points_spec(points, base="random road", base_scenario=base, options=options)
 
 
-def run_cells(cells, seeds, separation, workers=None, dask=None, progress=None):
+def run_cells(cells, seeds, separation, workers=None, dask=None, progress=None,
+              envelope_length=0.0):
     """:class:`CellRuns` of every ``(class, speed)`` of ``cells``, ``seeds`` each.
 
     Parameters
     ----------
+    envelope_length : float
+        The roads seen through this contact length, m (0: a point contact).
     workers : int, optional
         Local processes (default: the cores available).
     dask : str or distributed.Client, optional
@@ -90,8 +94,8 @@ def run_cells(cells, seeds, separation, workers=None, dask=None, progress=None):
     progress : object, optional
         ``update(count)`` as runs end (a tqdm bar).
     """
-    rows = run_design(cells_spec(cells, seeds, separation), workers=workers, dask=dask,
-                      progress=progress)
+    rows = run_design(cells_spec(cells, seeds, separation, envelope_length), workers=workers,
+                      dask=dask, progress=progress)
     return [CellRuns(c, v, separation, rows[i * seeds:(i + 1) * seeds])
             for i, (c, v) in enumerate(cells)]
 

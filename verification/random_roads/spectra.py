@@ -143,6 +143,32 @@ def band_limited_moments(system, profile):
     return power.sum(axis=0), (omega[:, None] ** 2 * power).sum(axis=0)
 
 
+RATE_IMAGES = 200
+"""Images summed on each side for the rate's variance ``m2`` of an enveloped road
+(:func:`enveloped_moments`): its terms decay like ``i^-2`` (``sinc^4`` of the straight
+lines, ``sinc^2`` of the contact length, ``w^4 |tau|^2``), and 200 images leave less than
+4e-4 of it (against 800; a part in 1e4 of Rice's rate)."""
+
+
+def enveloped_moments(system, profile, images=RATE_IMAGES):
+    """``(m0, m2)`` per wheel (two arrays (2,)) of the dynamic tyre force on the road
+    the solver integrates seen through ``profile.envelope_length`` (> 0): the images of
+    the straight lines included, each weighted by ``sinc^2(nu a)``; ``m2``, infinite at a
+    point contact, is finite through a contact length (the rate is then continuous).
+    """
+    if not profile.envelope_length > 0.0:
+        raise ValueError("the rate's variance is finite only through a contact length")
+    n, amplitude, rho = road_harmonics(profile)
+    dx, speed, length = profile.spacing, profile.speed, profile.envelope_length
+    shifts = np.arange(-images, images + 1)[:, None]
+    cycles = n[None, :] + shifts / dx
+    omega = np.abs(2.0 * math.pi * speed * cycles).ravel()
+    power = _wheel_power(tyre_force_response(system, omega), np.tile(rho, shifts.size))
+    weights = ((amplitude ** 2 / 2.0)[None, :] * np.sinc(n[None, :] * dx + shifts) ** 4
+               * np.sinc(cycles * length) ** 2).ravel()
+    return weights @ power, (weights * omega ** 2) @ power
+
+
 def rice_rate(m0, m2, level):
     """Rice's rate (1/s) of down-crossings of zero by ``level + x(t)``, ``x`` a zero-mean
     stationary Gaussian process with variances ``m0`` (of ``x``) and ``m2`` (of ``x'``):
@@ -151,5 +177,5 @@ def rice_rate(m0, m2, level):
     return np.sqrt(m2 / m0) / (2.0 * math.pi) * np.exp(-np.asarray(level) ** 2 / (2.0 * m0))
 
 
-__all__ = ["IMAGES", "road_harmonics", "image_tail", "force_variance", "band_limited_moments",
-           "rice_rate"]
+__all__ = ["IMAGES", "RATE_IMAGES", "road_harmonics", "image_tail", "force_variance",
+           "band_limited_moments", "enveloped_moments", "rice_rate"]

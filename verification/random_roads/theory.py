@@ -10,6 +10,9 @@ system's frequency response and nothing else (no fitted parameter):
   band-limited spectrum (:func:`~verification.random_roads.spectra.rice_rate`);
 * the rates of crossings by a jump at the kinks and within the pieces between
   them (:func:`~verification.random_roads.lattice.crossing_rates`);
+* Rice's rate on the same road seen through a contact length
+  (:data:`~verification.random_roads.plan.ENVELOPE_LENGTH`): no kinks, a rate of
+  finite variance (:func:`~verification.random_roads.spectra.enveloped_moments`);
 * the Poisson probabilities of at least one event on the stretch, either wheel.
 """
 
@@ -24,7 +27,7 @@ from galerkin.static import static_state
 from galerkin.system import CoupledSystem
 
 from . import lattice, spectra
-from .plan import cell_scenario, stretch_duration
+from .plan import ENVELOPE_LENGTH, cell_scenario, stretch_duration
 
 
 @dataclass(frozen=True)
@@ -47,6 +50,8 @@ class CellTheory:
         1/s per wheel, crossings by a jump at the kinks.
     piece_rate : float
         1/s per wheel, crossings within the pieces between the kinks.
+    rice_enveloped : float
+        1/s per wheel, Rice's rate through :data:`~verification.random_roads.plan.ENVELOPE_LENGTH`.
     """
 
     road_class: str
@@ -57,6 +62,7 @@ class CellTheory:
     rice_rate: float
     jump_rate: float
     piece_rate: float
+    rice_enveloped: float
 
     @property
     def crossing_rate(self):
@@ -88,6 +94,9 @@ def speed_theory(speed, classes, reference="C"):
     variance = float(spectra.force_variance(system, profile)[0])
     m0, m2 = (float(x[0]) for x in spectra.band_limited_moments(system, profile))
     moments = lattice.kink_moments(system, profile)
+    enveloped = cell_scenario(reference, speed, envelope_length=ENVELOPE_LENGTH)
+    e0, e2 = (float(x[0]) for x in spectra.enveloped_moments(linear_system(enveloped),
+                                                                enveloped.profile))
     interval = profile.spacing / profile.speed
     cells = {}
     for road_class in classes:
@@ -97,7 +106,8 @@ def speed_theory(speed, classes, reference="C"):
             road_class=road_class, speed=speed, static_load=level,
             dlc=math.sqrt(variance * ratio) / level, dlc_band=math.sqrt(m0 * ratio) / level,
             rice_rate=float(spectra.rice_rate(m0 * ratio, m2 * ratio, level)),
-            jump_rate=float(jumps[0]), piece_rate=float(pieces[0]))
+            jump_rate=float(jumps[0]), piece_rate=float(pieces[0]),
+            rice_enveloped=float(spectra.rice_rate(e0 * ratio, e2 * ratio, level)))
     return cells
 
 
