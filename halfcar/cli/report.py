@@ -14,7 +14,7 @@ from ..report import (REPORT_FILE, REPORT_MEMBERS, check_dask_address, check_no_
 from .common import add_command
 
 
-REPORT_TIMES = {"full": "about 9 minutes on 2 cores", "quick": "about a minute"}
+REPORT_TIMES = {"full": "about 11 minutes on 2 cores", "quick": "about a minute"}
 """How long the report takes, as the README states it (tests/test_cli_help.py holds
 the two to the same words)."""
 
