@@ -54,3 +54,21 @@ def test_bad_contact_law_options_are_named(options):
     with pytest.raises(ParameterError) as raised:
         simulate(WINDOW, record="summary", **options)
     assert raised.value.name in options
+
+
+def test_the_command_line_takes_the_contact_law(capsys):
+    """halfcar simulate --contact-law geometric is the Python option: the same contact-loss
+    times to the last digit (one computation); a fixed-step integrator that has no such
+    option refuses it by name (exit 2)."""
+    import json
+
+    from halfcar.cli import main
+
+    scenario_loss = simulate(WINDOW, record="summary", contact_law="geometric").contact_loss_time
+    assert main(["simulate", "--set", "duration=1.3", "--contact-law", "geometric", "--json",
+                 "--quiet"]) == 0
+    loss = json.loads(capsys.readouterr().out)["contact_loss_time_s"]
+    assert (loss["left"], loss["right"]) == (scenario_loss["left"], scenario_loss["right"])
+    assert main(["simulate", "--contact-law", "geometric", "--integrator", "paper",
+                 "--quiet"]) == 2
+    assert "contact_law = 'geometric' is not allowed" in capsys.readouterr().err

@@ -6,6 +6,7 @@ import json
 import sys
 
 from galerkin import simulate
+from galerkin.contact import CONTACT_LAWS
 from galerkin.errors import ParameterError
 from galerkin.integrators import METHODS
 from galerkin.road_models import build_road
@@ -40,6 +41,11 @@ def add_parser(commands):
     sim.add_argument("--spectral-radius", type=float, default=None, metavar="RHO",
                      help="event-implicit only: generalized-alpha rho_inf in [0, 1] "
                           "(default 0.9; 1 = no numerical damping)")
+    sim.add_argument("--contact-law", default=None, choices=CONTACT_LAWS,
+                     help="event only: what decides contact - verifying-value (the paper's "
+                          "Eq. (6): Qbar >= 0; default) or geometric (also the tyre "
+                          "compressed, dz >= 0: contact cannot start with the wheel above "
+                          "the road)")
     sim.add_argument("--no-separation", action="store_true",
                      help="keep both wheels on the road (Sec. 2.5a)")
     sim.add_argument("--out", metavar="DIR",
@@ -110,6 +116,8 @@ def run(arguments):
                    allow_long=arguments.allow_long, allow_large=arguments.allow_large)
     if arguments.spectral_radius is not None:
         options["spectral_radius"] = arguments.spectral_radius
+    if arguments.contact_law is not None:
+        options["contact_law"] = arguments.contact_law
     separations = [not arguments.no_separation]
     if arguments.out is None:
         result, = call_interruptibly(simulate_runs, scenario, separations, shared=(road_model,),
