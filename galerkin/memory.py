@@ -356,6 +356,7 @@ def check_run_memory(estimate, scenario, size_name, size, available=None, allow_
                         f"{what}; make {size_name} smaller, {opt_in}")
 
 
-__all__ = ["AUTO_FULL_HISTORY_SIZE", "MEMORY_CONSTANTS", "MEMORY_PARTS", "MemoryEstimate", "LargeRunError",
-           "estimate_memory", "analysis_memory", "history_bytes", "stability_bytes",
-           "available_memory", "check_run_memory", "format_bytes", "peak_resident_memory", "cgroup_headroom"]
+__all__ = ["AUTO_FULL_HISTORY_SIZE", "MEMORY_CONSTANTS", "MEMORY_PARTS", "MemoryEstimate",
+           "LargeRunError", "estimate_memory", "analysis_memory", "history_bytes",
+           "stability_bytes", "available_memory", "check_run_memory", "format_bytes",
+           "peak_resident_memory", "cgroup_headroom"]

@@ -403,7 +403,7 @@ def generate_report(directory=None, quick=False, keys=None, progress=True, name=
     return results, output.written
 
 
-__all__ = ["generate_report", "check_dask_address", "write_report", "report_directory", "failed_report_directory",
-           "check_counts", "check_record", "summary_lines",
+__all__ = ["generate_report", "check_dask_address", "write_report", "report_directory",
+           "failed_report_directory", "check_counts", "check_record", "summary_lines",
            "check_no_studies_dropped", "existing_studies", "markdown_table", "REPORT_FILE",
            "REPORT_MEMBERS"]

@@ -366,8 +366,8 @@ def rice_section(measured):
            f"every speed with enough crossings ({by_speed}; runs against Rice) - close"
            + (f", against {ratio:.2g} to {largest:.2g} times fewer at a point contact, "
               if compared else ", ")
-           + "but not within the sampling error: the road straight between samples is cyclostationary (its statistics vary "
-           "with the position within a sample interval), Rice's formula is for a stationary "
+           + "but not within the sampling error: the road straight between samples is "
+           "cyclostationary (its statistics vary with the position within a sample interval), Rice's formula is for a stationary "
            "process, and the difference grows in the tail, where the crossings are rare. "
            "The kink model, which takes the moments at the kinks themselves, has no such "
            "error."

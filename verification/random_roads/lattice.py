@@ -170,4 +170,5 @@ def crossing_rates(moments, interval, level):
     return np.array(jumps) / interval, np.array(pieces) / interval
 
 
-__all__ = ["KinkMoments", "harmonic_forces", "kink_moments", "crossing_probability", "crossing_rates"]
+__all__ = ["KinkMoments", "harmonic_forces", "kink_moments", "crossing_probability",
+           "crossing_rates"]

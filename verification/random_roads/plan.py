@@ -78,7 +78,8 @@ class Levels:
 
     @property
     def runs(self):
-        """Runs of the study: the cells' seeds, the linear and the scaling runs.
+        """Runs of the study: the cells' seeds, and per speed the linear, the scaling and
+        the enveloped linear runs.
 
         >>> FULL.runs
         7010

@@ -18,6 +18,7 @@ system's frequency response and nothing else (no fitted parameter):
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -94,9 +95,9 @@ def speed_theory(speed, classes, reference="C"):
     variance = float(spectra.force_variance(system, profile)[0])
     m0, m2 = (float(x[0]) for x in spectra.band_limited_moments(system, profile))
     moments = lattice.kink_moments(system, profile)
-    enveloped = cell_scenario(reference, speed, envelope_length=ENVELOPE_LENGTH)
-    e0, e2 = (float(x[0]) for x in spectra.enveloped_moments(linear_system(enveloped),
-                                                                enveloped.profile))
+    # the same system: a contact length changes the road the tyre meets, not the car
+    enveloped = dataclasses.replace(profile, envelope_length=ENVELOPE_LENGTH)
+    e0, e2 = (float(x[0]) for x in spectra.enveloped_moments(system, enveloped))
     interval = profile.spacing / profile.speed
     cells = {}
     for road_class in classes:
